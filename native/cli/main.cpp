@@ -1,0 +1,194 @@
+// dgpc command-line tool.
+//
+//   dgpc polar MESH (--vertex K | --edge A B T | --face F X Y Z) [--direction X Y Z]
+//              [--radius R] [--eps E] [--repeat N] [--strict]
+//   dgpc info MESH [--strict]
+//
+// polar: stdout gets `index<TAB>r<TAB>theta` per reached vertex (17 significant
+// digits); the last stderr line is `reached=N popped=M step_ratio=R ms=T`, T the
+// median compute time over the repeats (file reading and adjacency excluded).
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dgpc/errors.h"
+#include "dgpc/geodesic_polar.h"
+#include "dgpc/mesh.h"
+#include "dgpc/mesh_io.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: dgpc polar MESH (--vertex K | --edge A B T | --face F X Y Z) [--direction X Y Z]\n"
+    "                  [--radius R] [--eps E] [--repeat N] [--strict]\n"
+    "       dgpc info MESH [--strict]\n";
+
+struct UsageError {
+  std::string what;
+};
+
+class Args {
+ public:
+  Args(int argc, char** argv) : args_(argv + 1, argv + argc) {}
+  bool done() const { return pos_ >= args_.size(); }
+  std::string next(const std::string& what) {
+    if (done()) throw UsageError{"missing " + what};
+    return args_[pos_++];
+  }
+  double number(const std::string& option) {
+    const std::string s = next("value for " + option);
+    char* end = nullptr;
+    const double x = std::strtod(s.c_str(), &end);
+    if (end == s.c_str() || *end != '\0') throw UsageError{option + " expects a number, got '" + s + "'"};
+    return x;
+  }
+  int integer(const std::string& option) {
+    const std::string s = next("value for " + option);
+    char* end = nullptr;
+    const long x = std::strtol(s.c_str(), &end, 10);
+    if (end == s.c_str() || *end != '\0' || x < -2147483647L || x > 2147483647L)
+      throw UsageError{option + " expects an integer, got '" + s + "'"};
+    return static_cast<int>(x);
+  }
+
+ private:
+  std::vector<std::string> args_;
+  size_t pos_ = 0;
+};
+
+void report_defects(const dgpc::MeshDefects& d) {
+  if (d.nonmanifold_edges)
+    std::fprintf(stderr, "warning: %d non-manifold edges (shared by more than two faces) were cut\n", d.nonmanifold_edges);
+  if (d.split_vertices)
+    std::fprintf(stderr, "warning: %d non-manifold vertices were split into their separate fans\n", d.split_vertices);
+  if (d.flipped_faces)
+    std::fprintf(stderr, "warning: %d faces were oriented against their neighbours and were reoriented internally\n",
+                 d.flipped_faces);
+  if (d.orientation_cuts)
+    std::fprintf(stderr, "warning: %d edges were cut where the surface is not orientable\n", d.orientation_cuts);
+}
+
+dgpc::Mesh load(const std::string& path, bool strict) {
+  dgpc::MeshArrays arrays = dgpc::read_mesh(path);
+  dgpc::MeshOptions options;
+  options.strict = strict;
+  return dgpc::Mesh(std::move(arrays.positions), std::move(arrays.face_offsets), std::move(arrays.face_vertices),
+                    options);
+}
+
+int run_polar(Args& args) {
+  const std::string path = args.next("MESH");
+  std::optional<dgpc::Source> source;
+  dgpc::GeodesicPolarOptions options;
+  int repeat = 1;
+  bool strict = false;
+  auto set_source = [&](const dgpc::Source& s) {
+    if (source) throw UsageError{"give exactly one of --vertex, --edge, --face"};
+    source = s;
+  };
+  while (!args.done()) {
+    const std::string opt = args.next("option");
+    if (opt == "--vertex") {
+      set_source(dgpc::Source::at_vertex(args.integer(opt)));
+    } else if (opt == "--edge") {
+      const int a = args.integer(opt), b = args.integer(opt);
+      set_source(dgpc::Source::on_edge(a, b, args.number(opt)));
+    } else if (opt == "--face") {
+      const int f = args.integer(opt);
+      const double x = args.number(opt), y = args.number(opt), z = args.number(opt);
+      set_source(dgpc::Source::on_face(f, {x, y, z}));
+    } else if (opt == "--direction") {
+      const double x = args.number(opt), y = args.number(opt), z = args.number(opt);
+      options.direction = glm::dvec3(x, y, z);
+    } else if (opt == "--radius") {
+      options.max_distance = args.number(opt);
+    } else if (opt == "--eps") {
+      options.eps = args.number(opt);
+    } else if (opt == "--repeat") {
+      repeat = args.integer(opt);
+      if (repeat < 1) throw UsageError{"--repeat must be at least 1"};
+    } else if (opt == "--strict") {
+      strict = true;
+    } else {
+      throw UsageError{"unknown option '" + opt + "'"};
+    }
+  }
+  if (!source) throw UsageError{"give one of --vertex K, --edge A B T, --face F X Y Z"};
+
+  const dgpc::Mesh mesh = load(path, strict);
+  dgpc::GeodesicPolarSolver solver(mesh);
+  dgpc::PolarCoordinates result;
+  std::vector<double> ms;
+  for (int r = 0; r < repeat; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    result = solver.compute(*source, options);
+    const auto t1 = std::chrono::steady_clock::now();
+    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+  }
+  std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+  const double median = ms[ms.size() / 2];
+
+  std::string out;
+  out.reserve(result.vertices.size() * 48);
+  char line[96];
+  for (size_t k = 0; k < result.vertices.size(); ++k) {
+    const int n = std::snprintf(line, sizeof line, "%d\t%.17g\t%.17g\n", result.vertices[k], result.distance[k],
+                                result.angle[k]);
+    out.append(line, n);
+  }
+  std::fwrite(out.data(), 1, out.size(), stdout);
+  std::fflush(stdout);
+  report_defects(mesh.defects());
+  std::fprintf(stderr, "reached=%lld popped=%lld step_ratio=%.4f ms=%.3f\n",
+               static_cast<long long>(result.stats.reached), static_cast<long long>(result.stats.popped),
+               result.stats.step_ratio, median);
+  return 0;
+}
+
+int run_info(Args& args) {
+  const std::string path = args.next("MESH");
+  bool strict = false;
+  while (!args.done()) {
+    const std::string opt = args.next("option");
+    if (opt == "--strict") strict = true;
+    else throw UsageError{"unknown option '" + opt + "'"};
+  }
+  const dgpc::Mesh mesh = load(path, strict);
+  int boundary = 0;
+  for (int i = 0; i < mesh.n_nodes(); ++i) boundary += mesh.node_is_boundary(i);
+  std::printf("vertices=%d faces=%d corners=%d fans=%d boundary_fans=%d\n", mesh.n_vertices(), mesh.n_faces(),
+              mesh.n_corners(), mesh.n_nodes(), boundary);
+  report_defects(mesh.defects());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args(argc, argv);
+  try {
+    const std::string command = args.next("command");
+    if (command == "polar") return run_polar(args);
+    if (command == "info") return run_info(args);
+    if (command == "-h" || command == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    throw UsageError{"unknown command '" + command + "'"};
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "dgpc: %s (see dgpc --help)\n", e.what.c_str());
+    return 2;
+  } catch (const dgpc::InvalidInput& e) {
+    std::fprintf(stderr, "dgpc: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dgpc: error: %s\n", e.what());
+    return 1;
+  }
+}

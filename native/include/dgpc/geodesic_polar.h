@@ -1,0 +1,101 @@
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "dgpc/mesh.h"
+#include "dgpc/sources.h"
+
+namespace dgpc {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+struct GeodesicPolarOptions {
+  double max_distance = kInfinity;  // vertices beyond this radius get values but are not expanded
+  double eps = 1e-12;               // accept an update only if it improves r by more than this, relatively
+  std::optional<glm::dvec3> direction;  // theta = 0 along this 3D direction; default per source kind
+  double snap_tolerance = 1e-6;     // a face point this close to a vertex or edge, relative to the
+                                    // local edge length, is treated as that vertex or edge point
+};
+
+/// Tangent basis at the source. theta = 0 along e1, theta = pi/2 along e2;
+/// normal is the surface normal in the caller's orientation of the source's
+/// faces, so theta runs counter-clockwise about it.
+struct Frame {
+  glm::dvec3 e1{1.0, 0.0, 0.0};
+  glm::dvec3 e2{0.0, 1.0, 0.0};
+  glm::dvec3 normal{0.0, 0.0, 1.0};
+};
+
+struct PropagationStats {
+  std::int64_t popped = 0;   // heap pops that expanded a node (steps of Algorithm 1's loop)
+  std::int64_t reached = 0;  // entries in the result
+  double step_ratio = 0.0;   // popped / reached
+};
+
+/// Sparse result: one entry per reached vertex, sorted by vertex index.
+struct PolarCoordinates {
+  std::vector<int> vertices;     // reached vertex indices
+  std::vector<double> distance;  // r, one per entry of `vertices`
+  std::vector<double> angle;     // theta in [0, 2*pi), one per entry
+  Frame frame;                   // tangent basis at the source; theta = 0 along e1
+  Source resolved_source;        // the source after snapping (a face point may become a vertex or edge)
+  PropagationStats stats;
+};
+
+/// Discrete geodesic polar coordinates [Melvaer & Reimers 2012] that reuses its
+/// scratch memory: a query costs what it touches, not O(n). Not thread-safe;
+/// use one solver per thread. The mesh must outlive the solver.
+class GeodesicPolarSolver {
+ public:
+  explicit GeodesicPolarSolver(const Mesh& mesh);
+
+  /// Geodesic polar coordinates around `source` on general polygon meshes.
+  /// theta grows counter-clockwise with respect to the caller's orientation of
+  /// the faces around the source. Default theta = 0: toward the vertex after
+  /// the source in its lowest-index face (vertex source), along a->b (edge
+  /// source), along the face's first edge v0->v1 (face source).
+  /// \throws InvalidInput if `source` is not on the mesh (vertex, edge or face
+  ///   index out of range, no edge between a and b, t outside [0,1], point
+  ///   off the face), if options are out of range (eps < 0, max_distance <= 0,
+  ///   non-finite values), or if `direction` is zero or parallel to the normal.
+  PolarCoordinates compute(const Source& source, const GeodesicPolarOptions& options = {});
+
+  const Mesh& mesh() const { return mesh_; }
+
+ private:
+  struct HeapEntry {
+    double distance;
+    int node;
+  };
+
+  void reset();
+  void seed(int node, double r, double theta);
+  void push(int node);
+  void propagate(double max_distance, double eps, int frozen_source);
+  void relax_from_edge(int i, int j, int k, int sigma, double eps, double max_distance, int frozen_source);
+  bool improves(int i, double candidate, double eps, int pa, int pb) const;
+  void accept(int i, double r, double theta, double max_distance, int pa, int pb);
+
+  const Mesh& mesh_;
+  std::vector<double> distance_;       // per node; +inf when untouched
+  std::vector<double> angle_;          // per node
+  std::vector<std::uint8_t> state_;    // per node: 0 untouched, 1 reached, 2 seeded (frozen)
+  struct Parents {
+    int a = -1, b = -1;                // the node(s) the current value came from; b = -1 for Dijkstra
+  };
+  std::vector<Parents> parent_;        // per node, valid while reached
+  std::vector<int> touched_;
+  std::vector<HeapEntry> heap_;
+  std::int64_t popped_ = 0;
+};
+
+/// One-shot wrapper around GeodesicPolarSolver.
+PolarCoordinates geodesic_polar(const Mesh& mesh, const Source& source,
+                                const GeodesicPolarOptions& options = {});
+
+}  // namespace dgpc

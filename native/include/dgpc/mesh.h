@@ -1,0 +1,130 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace dgpc {
+
+/// How `Mesh` treats the defects that real scans and game assets carry.
+struct MeshOptions {
+  bool strict = false;  // throw InvalidInput on the first tolerated defect instead
+};
+
+/// What the constructor found and handled. All zero for a clean manifold,
+/// consistently oriented mesh.
+struct MeshDefects {
+  int nonmanifold_edges = 0;  // edges shared by more than two faces; cut for every face on them
+  int split_vertices = 0;     // vertices whose faces form several fans (bow-ties); split per fan
+  int flipped_faces = 0;      // faces whose orientation disagreed with their neighbours
+  int orientation_cuts = 0;   // edges cut because their piece is not orientable
+
+  bool any() const {
+    return nonmanifold_edges + split_vertices + flipped_faces + orientation_cuts > 0;
+  }
+};
+
+/// An indexed polygon mesh with its adjacency, validated once at construction.
+///
+/// Input is Blender's layout: `positions` (n,3), `face_offsets` (F+1,) with
+/// face f spanning corners [face_offsets[f], face_offsets[f+1]), and
+/// `face_vertices` (corners,). Faces have any size >= 3, mixed freely. The
+/// caller's face and vertex order is never changed.
+///
+/// Internally the faces around each vertex are grouped into *fans*: maximal
+/// runs of faces joined by manifold, consistently oriented edges. Every fan is
+/// one *node* of the propagation graph. Node v (v < n_vertices()) is the fan of
+/// vertex v that contains its lowest-index face; extra fans of split vertices
+/// get nodes n_vertices() and up. On a clean mesh nodes and vertices coincide.
+///
+/// Orientation is made consistent per connected piece; `is_flipped(f)` tells
+/// whether face f runs against its piece's internal orientation. The piece takes
+/// the orientation of its lowest-index face.
+///
+/// \throws InvalidInput naming the face or vertex for: offsets that are not a
+///   valid CSR layout, a face with fewer than 3 vertices, a vertex index out of
+///   range, a vertex repeated within a face, a non-finite or overflowing
+///   coordinate. With `options.strict`, also for each tolerated defect, naming
+///   the edge or vertex.
+class Mesh {
+ public:
+  Mesh(std::vector<glm::dvec3> positions, std::vector<int> face_offsets,
+       std::vector<int> face_vertices, const MeshOptions& options = {});
+
+  // === Input, as given
+  int n_vertices() const { return static_cast<int>(positions_.size()); }
+  int n_faces() const { return static_cast<int>(face_offsets_.size()) - 1; }
+  int n_corners() const { return static_cast<int>(face_vertices_.size()); }
+  const glm::dvec3& position(int v) const { return positions_[v]; }
+  const std::vector<glm::dvec3>& positions() const { return positions_; }
+  int face_begin(int f) const { return face_offsets_[f]; }
+  int face_end(int f) const { return face_offsets_[f + 1]; }
+  int face_size(int f) const { return face_offsets_[f + 1] - face_offsets_[f]; }
+  int corner_vertex(int c) const { return face_vertices_[c]; }
+
+  // === Corners (caller's order)
+  int corner_face(int c) const { return corner_face_[c]; }
+  int next_corner(int c) const {
+    return c + 1 < face_offsets_[corner_face_[c] + 1] ? c + 1 : face_offsets_[corner_face_[c]];
+  }
+  int prev_corner(int c) const {
+    return c > face_offsets_[corner_face_[c]] ? c - 1 : face_offsets_[corner_face_[c] + 1] - 1;
+  }
+  /// The corner of another face that holds the same undirected edge as the edge
+  /// from corner c to next_corner(c), or -1 on a boundary or a cut edge.
+  int edge_twin(int c) const { return edge_twin_[c]; }
+  /// Corners of vertex v, in increasing corner (and so face) order.
+  const int* vertex_corners_begin(int v) const { return vertex_corners_.data() + vertex_corner_offsets_[v]; }
+  const int* vertex_corners_end(int v) const { return vertex_corners_.data() + vertex_corner_offsets_[v + 1]; }
+
+  // === Orientation
+  bool is_flipped(int f) const { return flipped_[f] != 0; }
+
+  // === Nodes (vertex fans)
+  int n_nodes() const { return static_cast<int>(node_vertex_.size()); }
+  int corner_node(int c) const { return corner_node_[c]; }
+  int node_vertex(int node) const { return node_vertex_[node]; }
+  const glm::dvec3& node_position(int node) const { return positions_[node_vertex_[node]]; }
+  /// The fan's corners, counter-clockwise in the internal orientation. An open
+  /// fan starts at the corner whose clockwise side is a boundary.
+  const int* node_corners_begin(int node) const { return node_corners_.data() + node_corner_offsets_[node]; }
+  const int* node_corners_end(int node) const { return node_corners_.data() + node_corner_offsets_[node + 1]; }
+  int node_degree(int node) const { return node_corner_offsets_[node + 1] - node_corner_offsets_[node]; }
+  /// True when the fan is open: a boundary vertex, or one next to a cut.
+  bool node_is_boundary(int node) const { return node_boundary_[node] != 0; }
+
+  const MeshDefects& defects() const { return defects_; }
+
+  /// Newell normal of face f, unnormalised, in the internal orientation
+  /// (its length is twice the area for planar faces).
+  glm::dvec3 face_normal(int f) const;
+
+ private:
+  void validate_input() const;
+  void build_corner_tables();
+  void match_edges(const MeshOptions& options);
+  void orient_pieces(const MeshOptions& options);
+  void build_fans(const MeshOptions& options);
+
+  std::vector<glm::dvec3> positions_;
+  std::vector<int> face_offsets_;
+  std::vector<int> face_vertices_;
+
+  std::vector<int> corner_face_;
+  std::vector<int> vertex_corner_offsets_;
+  std::vector<int> vertex_corners_;
+  std::vector<int> edge_twin_;
+  std::vector<std::uint8_t> flipped_;
+
+  std::vector<int> corner_node_;
+  std::vector<int> node_vertex_;
+  std::vector<int> node_corner_offsets_;
+  std::vector<int> node_corners_;
+  std::vector<std::uint8_t> node_boundary_;
+
+  MeshDefects defects_;
+};
+
+}  // namespace dgpc

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <glm/vec3.hpp>
+
+namespace dgpc {
+
+/// A base point on the mesh (paper Fig. 4): a vertex, a point inside an edge,
+/// or a 3D point on a face.
+struct Source {
+  enum class Kind { Vertex, Edge, Face };
+
+  Kind kind = Kind::Vertex;
+  int vertex = -1;           // Kind::Vertex
+  int edge_a = -1;           // Kind::Edge: the point (1 - t) * a + t * b
+  int edge_b = -1;
+  double t = 0.0;
+  int face = -1;             // Kind::Face: `point` lies on face `face`
+  glm::dvec3 point{0.0};
+
+  static Source at_vertex(int v) {
+    Source s;
+    s.kind = Kind::Vertex;
+    s.vertex = v;
+    return s;
+  }
+  static Source on_edge(int a, int b, double t) {
+    Source s;
+    s.kind = Kind::Edge;
+    s.edge_a = a;
+    s.edge_b = b;
+    s.t = t;
+    return s;
+  }
+  static Source on_face(int f, const glm::dvec3& p) {
+    Source s;
+    s.kind = Kind::Face;
+    s.face = f;
+    s.point = p;
+    return s;
+  }
+};
+
+}  // namespace dgpc

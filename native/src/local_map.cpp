@@ -1,0 +1,379 @@
+#include "local_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "dgpc/errors.h"
+
+namespace dgpc::detail {
+
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+// A direction whose tangential part is below this fraction of its length is
+// treated as parallel to the normal. Relative, so scale does not matter.
+constexpr double kParallelTolerance = 1e-9;
+// How far a face point may sit off its face's plane, relative to the face's size
+// (beyond the polygon's own non-planarity) before it is refused.
+constexpr double kOffFaceTolerance = 1e-4;
+
+using glm::dvec3;
+
+struct Vec2 {
+  double x, y;
+};
+
+double cross2(const Vec2& a, const Vec2& b) { return a.x * b.y - a.y * b.x; }
+
+dvec3 safe_normalize(const dvec3& v) {
+  const double len = glm::length(v);
+  return len > 0.0 ? v / len : dvec3(0.0);
+}
+
+// Any unit vector perpendicular to unit vector `a`.
+dvec3 any_perpendicular(const dvec3& a) {
+  const dvec3 helper = std::abs(a.x) < 0.9 ? dvec3(1, 0, 0) : dvec3(0, 1, 0);
+  return glm::normalize(glm::cross(a, helper));
+}
+
+// Signed angle from a to b about unit normal n, in (-pi, pi]; atan2, never acos.
+double signed_angle(const dvec3& a, const dvec3& b, const dvec3& n) {
+  return std::atan2(glm::dot(glm::cross(a, b), n), glm::dot(a, b));
+}
+
+// Tangential part of `d` about unit normal `n`, normalised.
+// \throws InvalidInput if `d` is (nearly) parallel to `n`.
+dvec3 tangent_direction(const dvec3& d, const dvec3& n) {
+  const dvec3 t = d - glm::dot(d, n) * n;
+  const double len = glm::length(t);
+  if (!(len > kParallelTolerance * glm::length(d)))
+    throw InvalidInput("direction is parallel to the surface normal at the source");
+  return t / len;
+}
+
+Frame make_frame(const dvec3& e1, const dvec3& internal_normal, bool mirror) {
+  Frame frame;
+  frame.normal = mirror ? -internal_normal : internal_normal;
+  frame.e1 = e1;
+  frame.e2 = glm::cross(frame.normal, e1);
+  return frame;
+}
+
+int oriented_next(const Mesh& mesh, int c) {
+  return mesh.is_flipped(mesh.corner_face(c)) ? mesh.prev_corner(c) : mesh.next_corner(c);
+}
+
+int oriented_prev(const Mesh& mesh, int c) {
+  return mesh.is_flipped(mesh.corner_face(c)) ? mesh.next_corner(c) : mesh.prev_corner(c);
+}
+
+// === Vertex source: the polar map of [WW94], angles scaled by 2*pi / sum.
+LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options) {
+  LocalMap map;
+  map.resolved = Source::at_vertex(v);
+  map.frozen_source = v;
+  map.seeds.push_back({v, 0.0, 0.0});
+  const dvec3 s = mesh.position(v);
+  const int* fan = mesh.node_corners_begin(v);
+  const int m = mesh.node_degree(v);
+  if (m == 0) return map;  // isolated vertex: only the source itself is reached
+
+  // Corner angles and normals of the fan's faces, in internal orientation.
+  std::vector<double> corner_angle(m);
+  std::vector<dvec3> face_unit_normal(m);
+  double angle_sum = 0.0;
+  dvec3 vertex_normal(0.0);
+  for (int t = 0; t < m; ++t) {
+    const int c = fan[t];
+    face_unit_normal[t] = safe_normalize(mesh.face_normal(mesh.corner_face(c)));
+    const dvec3 a = mesh.position(mesh.corner_vertex(oriented_next(mesh, c))) - s;
+    const dvec3 b = mesh.position(mesh.corner_vertex(oriented_prev(mesh, c))) - s;
+    corner_angle[t] = wrap_angle(signed_angle(a, b, face_unit_normal[t]));
+    angle_sum += corner_angle[t];
+    vertex_normal += corner_angle[t] * face_unit_normal[t];
+  }
+  const bool closed = !mesh.node_is_boundary(v);
+  double scale = 1.0;
+  if (angle_sum > 0.0 && (closed || angle_sum > kTwoPi)) scale = kTwoPi / angle_sum;
+
+  // Polar angle where each sector starts; sector t spans scale * corner_angle[t].
+  std::vector<double> sector_start(m + 1, 0.0);
+  for (int t = 0; t < m; ++t) sector_start[t + 1] = sector_start[t] + scale * corner_angle[t];
+
+  for (int t = 0; t < m; ++t) {
+    const int c = fan[t];
+    const dvec3 a = mesh.position(mesh.corner_vertex(oriented_next(mesh, c))) - s;
+    const int face_size = mesh.face_size(mesh.corner_face(c));
+    int w = oriented_next(mesh, c);
+    for (int step = 1; step < face_size; ++step, w = oriented_next(mesh, w)) {
+      const dvec3 p = mesh.position(mesh.corner_vertex(w)) - s;
+      double fraction = 0.0;
+      if (step == face_size - 1) {
+        fraction = 1.0;
+      } else if (step > 1 && corner_angle[t] > 0.0) {
+        // Inner polygon vertex: its share of the corner angle, in the face's plane.
+        fraction = std::clamp(wrap_angle(signed_angle(a, p, face_unit_normal[t])) / corner_angle[t], 0.0, 1.0);
+      }
+      map.seeds.push_back({mesh.corner_node(w), glm::length(p),
+                           sector_start[t] + scale * corner_angle[t] * fraction});
+    }
+  }
+
+  // Base direction. The default is the vertex after v in v's lowest-index face,
+  // in the caller's order; that face also fixes the caller's orientation.
+  const int ref_corner = *mesh.vertex_corners_begin(v);
+  const bool ref_flipped = mesh.is_flipped(mesh.corner_face(ref_corner));
+  map.mirror = ref_flipped;
+  const int ref_sector = static_cast<int>(std::find(fan, fan + m, ref_corner) - fan);
+  const dvec3 normal = glm::length(vertex_normal) > 0.0 ? glm::normalize(vertex_normal) : dvec3(0, 0, 1);
+
+  double theta0 = 0.0;
+  dvec3 e1;
+  if (!options.direction) {
+    // In internal order the caller's "next" is the sector's end when the face is flipped.
+    theta0 = ref_flipped ? sector_start[ref_sector + 1] : sector_start[ref_sector];
+    const dvec3 ref = mesh.position(mesh.corner_vertex(mesh.next_corner(ref_corner))) - s;
+    const dvec3 t = ref - glm::dot(ref, normal) * normal;
+    e1 = glm::length(t) > 0.0 ? glm::normalize(t) : any_perpendicular(normal);
+  } else {
+    e1 = tangent_direction(*options.direction, normal);
+    const dvec3 e2 = glm::cross(normal, e1);
+    // Rays along the fan's edges with their polar angles; the direction's polar
+    // angle interpolates within the sector (or boundary gap) that contains it.
+    std::vector<double> ray_psi, ray_theta;
+    for (int t = 0; t < m; ++t) {
+      const dvec3 a = mesh.position(mesh.corner_vertex(oriented_next(mesh, fan[t]))) - s;
+      ray_psi.push_back(std::atan2(glm::dot(a, e2), glm::dot(a, e1)));
+      ray_theta.push_back(sector_start[t]);
+    }
+    if (!closed) {
+      const dvec3 a = mesh.position(mesh.corner_vertex(oriented_prev(mesh, fan[m - 1]))) - s;
+      ray_psi.push_back(std::atan2(glm::dot(a, e2), glm::dot(a, e1)));
+      ray_theta.push_back(sector_start[m]);
+    }
+    const int rays = static_cast<int>(ray_psi.size());
+    bool found = false;
+    double best_gap = kInfinity;
+    for (int r = 0; r < rays && !found; ++r) {
+      const int q = (r + 1) % rays;
+      const double theta_a = ray_theta[r];
+      const double theta_b = q == 0 ? kTwoPi : ray_theta[q];
+      const double span = wrap_angle(ray_psi[q] - ray_psi[r]);
+      const double offset = wrap_angle(-ray_psi[r]);
+      if (offset <= span) {
+        theta0 = theta_a + (span > 0.0 ? offset / span : 0.0) * (theta_b - theta_a);
+        found = true;
+      }
+      const double gap = std::abs(std::remainder(ray_psi[r], kTwoPi));
+      if (!found && gap < best_gap) {
+        best_gap = gap;
+        theta0 = theta_a;
+      }
+    }
+  }
+  for (Seed& seed : map.seeds)
+    if (seed.node != v) seed.theta = wrap_angle(seed.theta - theta0);
+  map.frame = make_frame(e1, normal, ref_flipped);
+  return map;
+}
+
+// Corners holding the undirected edge {a, b}: the corner whose edge to its next corner is {a, b}.
+std::vector<int> edge_corners(const Mesh& mesh, int a, int b) {
+  std::vector<int> reps;
+  for (const int* it = mesh.vertex_corners_begin(a); it < mesh.vertex_corners_end(a); ++it) {
+    const int c = *it;
+    if (mesh.corner_vertex(mesh.next_corner(c)) == b) reps.push_back(c);
+    if (mesh.corner_vertex(mesh.prev_corner(c)) == b) reps.push_back(mesh.prev_corner(c));
+  }
+  std::sort(reps.begin(), reps.end());
+  return reps;
+}
+
+// === Edge source: the isometric hinge map of the one or two faces on the edge.
+LocalMap edge_map(const Mesh& mesh, int a, int b, double t, const GeodesicPolarOptions& options) {
+  const int n = mesh.n_vertices();
+  if (a < 0 || a >= n || b < 0 || b >= n)
+    throw InvalidInput("edge source (" + std::to_string(a) + ", " + std::to_string(b) +
+                       ") names a vertex out of range for " + std::to_string(n) + " vertices");
+  if (!(t >= 0.0 && t <= 1.0))
+    throw InvalidInput("edge source parameter t = " + std::to_string(t) + " is outside [0, 1]");
+  const std::vector<int> reps = edge_corners(mesh, a, b);
+  if (a == b || reps.empty())
+    throw InvalidInput("vertices " + std::to_string(a) + " and " + std::to_string(b) + " share no edge");
+  if (t <= options.snap_tolerance) return vertex_map(mesh, a, options);
+  if (t >= 1.0 - options.snap_tolerance) return vertex_map(mesh, b, options);
+
+  const dvec3 pa = mesh.position(a), pb = mesh.position(b);
+  const double length = glm::length(pb - pa);
+  if (!(length > 0.0)) return vertex_map(mesh, a, options);  // coincident endpoints: the point is a vertex
+
+  LocalMap map;
+  map.resolved = Source::on_edge(a, b, t);
+  const int ref = reps.front();  // lowest-index face on the edge
+  std::vector<int> hinge{ref};
+  if (mesh.edge_twin(ref) >= 0) hinge.push_back(mesh.edge_twin(ref));
+
+  const dvec3 e1 = (pb - pa) / length;
+  dvec3 normal(0.0);
+  dvec3 first_side(0.0);
+  for (const int rep : hinge) {
+    const int f = mesh.corner_face(rep);
+    const dvec3 nf = safe_normalize(mesh.face_normal(f));
+    normal += nf;
+    // With e2 = n x e1, the face that runs a->b internally lies at +y, its twin at -y.
+    dvec3 e2 = safe_normalize(glm::cross(nf, e1));
+    if (glm::length(e2) == 0.0) e2 = first_side == dvec3(0.0) ? any_perpendicular(e1) : -first_side;
+    if (first_side == dvec3(0.0)) first_side = e2;
+    for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c) {
+      const dvec3 d = mesh.position(mesh.corner_vertex(c)) - pa;
+      const double x = glm::dot(d, e1) - t * length, y = glm::dot(d, e2);
+      map.seeds.push_back({mesh.corner_node(c), std::hypot(x, y), wrap_angle(std::atan2(y, x))});
+    }
+  }
+  normal = glm::length(normal) > 0.0 ? glm::normalize(normal) : any_perpendicular(e1);
+  map.mirror = mesh.is_flipped(mesh.corner_face(ref));
+  dvec3 frame_e1 = e1;
+  if (options.direction) {
+    frame_e1 = tangent_direction(*options.direction, normal);
+    const double theta0 = std::atan2(glm::dot(frame_e1, glm::cross(normal, e1)), glm::dot(frame_e1, e1));
+    for (Seed& seed : map.seeds) seed.theta = wrap_angle(seed.theta - theta0);
+  }
+  map.frame = make_frame(frame_e1, normal, map.mirror);
+  return map;
+}
+
+double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b, double* param) {
+  const Vec2 ab{b.x - a.x, b.y - a.y}, ap{p.x - a.x, p.y - a.y};
+  const double len2 = ab.x * ab.x + ab.y * ab.y;
+  const double u = len2 > 0.0 ? std::clamp((ap.x * ab.x + ap.y * ab.y) / len2, 0.0, 1.0) : 0.0;
+  *param = u;
+  return std::hypot(ap.x - u * ab.x, ap.y - u * ab.y);
+}
+
+// === Face source: the face mapped isometrically (best-fit plane for non-planar polygons).
+LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPolarOptions& options) {
+  if (f < 0 || f >= mesh.n_faces())
+    throw InvalidInput("face source " + std::to_string(f) + " is out of range for " +
+                       std::to_string(mesh.n_faces()) + " faces");
+  if (!(std::isfinite(point.x) && std::isfinite(point.y) && std::isfinite(point.z)))
+    throw InvalidInput("face source point is not finite");
+  const int begin = mesh.face_begin(f), size = mesh.face_size(f);
+  auto pos = [&](int k) { return mesh.position(mesh.corner_vertex(begin + k)); };
+  const dvec3 o = pos(0);
+
+  // Local edge lengths in 3D, for the relative snapping tolerances.
+  std::vector<double> edge_len(size);
+  double diameter = 0.0;
+  for (int k = 0; k < size; ++k) {
+    edge_len[k] = glm::length(pos((k + 1) % size) - pos(k));
+    diameter = std::max(diameter, glm::length(pos(k) - o));
+  }
+  const dvec3 normal = safe_normalize(mesh.face_normal(f));
+  if (glm::length(normal) == 0.0 || diameter == 0.0) {
+    // Zero-area face: no plane to map into. The nearest vertex is the only sound base point.
+    int best = 0;
+    for (int k = 1; k < size; ++k)
+      if (glm::length(pos(k) - point) < glm::length(pos(best) - point)) best = k;
+    return vertex_map(mesh, mesh.corner_vertex(begin + best), options);
+  }
+  dvec3 e1 = pos(1) - o;
+  e1 -= glm::dot(e1, normal) * normal;
+  e1 = glm::length(e1) > 0.0 ? glm::normalize(e1) : any_perpendicular(normal);
+  const dvec3 e2 = glm::cross(normal, e1);
+  auto flat = [&](const dvec3& q) { return Vec2{glm::dot(q - o, e1), glm::dot(q - o, e2)}; };
+
+  double planarity = 0.0;
+  std::vector<Vec2> q(size);
+  for (int k = 0; k < size; ++k) {
+    q[k] = flat(pos(k));
+    planarity = std::max(planarity, std::abs(glm::dot(pos(k) - o, normal)));
+  }
+  const double height = std::abs(glm::dot(point - o, normal));
+  if (height > planarity + kOffFaceTolerance * diameter)
+    throw InvalidInput("face source point is " + std::to_string(height) + " away from the plane of face " +
+                       std::to_string(f));
+  const Vec2 p = flat(point);
+
+  // Snap to a vertex, then to an edge, within a tolerance relative to the local edge length.
+  for (int k = 0; k < size; ++k) {
+    const double local = std::min(edge_len[k], edge_len[(k + size - 1) % size]);
+    if (std::hypot(p.x - q[k].x, p.y - q[k].y) <= options.snap_tolerance * local)
+      return vertex_map(mesh, mesh.corner_vertex(begin + k), options);
+  }
+  int nearest_edge = -1;
+  double nearest = kInfinity, nearest_param = 0.0;
+  for (int k = 0; k < size; ++k) {
+    double u = 0.0;
+    const double d = point_segment_distance(p, q[k], q[(k + 1) % size], &u);
+    if (d <= options.snap_tolerance * edge_len[k]) {
+      // Keep the caller's edge direction: the point is (1-u) * v_k + u * v_{k+1}.
+      return edge_map(mesh, mesh.corner_vertex(begin + k), mesh.corner_vertex(begin + (k + 1) % size), u,
+                      options);
+    }
+    if (d < nearest) {
+      nearest = d;
+      nearest_edge = k;
+      nearest_param = u;
+    }
+  }
+  (void)nearest_param;
+  // Winding number: the point must be inside the (possibly non-convex) polygon.
+  int winding = 0;
+  for (int k = 0; k < size; ++k) {
+    const Vec2& a = q[k];
+    const Vec2& b = q[(k + 1) % size];
+    const double side = cross2({b.x - a.x, b.y - a.y}, {p.x - a.x, p.y - a.y});
+    if (a.y <= p.y) {
+      if (b.y > p.y && side > 0) ++winding;
+    } else if (b.y <= p.y && side < 0) {
+      --winding;
+    }
+  }
+  if (winding == 0)
+    throw InvalidInput("face source point lies outside face " + std::to_string(f) + ", " +
+                       std::to_string(nearest) + " from its edge " + std::to_string(nearest_edge));
+
+  LocalMap map;
+  map.resolved = Source::on_face(f, o + p.x * e1 + p.y * e2);
+  for (int k = 0; k < size; ++k) {
+    const double x = q[k].x - p.x, y = q[k].y - p.y;
+    map.seeds.push_back({mesh.corner_node(begin + k), std::hypot(x, y), wrap_angle(std::atan2(y, x))});
+  }
+  map.mirror = mesh.is_flipped(f);
+  dvec3 frame_e1 = e1;
+  if (options.direction) {
+    frame_e1 = tangent_direction(*options.direction, normal);
+    const double theta0 = std::atan2(glm::dot(frame_e1, e2), glm::dot(frame_e1, e1));
+    for (Seed& seed : map.seeds) seed.theta = wrap_angle(seed.theta - theta0);
+  }
+  map.frame = make_frame(frame_e1, normal, map.mirror);
+  return map;
+}
+
+}  // namespace
+
+double wrap_angle(double theta) {
+  double w = std::fmod(theta, kTwoPi);
+  if (w < 0.0) w += kTwoPi;
+  return w < kTwoPi ? w : 0.0;  // fmod + 2*pi can round up to exactly 2*pi
+}
+
+LocalMap build_local_map(const Mesh& mesh, const Source& source, const GeodesicPolarOptions& options) {
+  switch (source.kind) {
+    case Source::Kind::Vertex:
+      if (source.vertex < 0 || source.vertex >= mesh.n_vertices())
+        throw InvalidInput("source vertex " + std::to_string(source.vertex) + " is out of range for " +
+                           std::to_string(mesh.n_vertices()) + " vertices");
+      return vertex_map(mesh, source.vertex, options);
+    case Source::Kind::Edge:
+      return edge_map(mesh, source.edge_a, source.edge_b, source.t, options);
+    case Source::Kind::Face:
+      return face_map(mesh, source.face, source.point, options);
+  }
+  throw InvalidInput("unknown source kind");
+}
+
+}  // namespace dgpc::detail

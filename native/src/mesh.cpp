@@ -1,0 +1,310 @@
+#include "dgpc/mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+
+#include "dgpc/errors.h"
+
+namespace dgpc {
+
+namespace {
+
+// Squared lengths of coordinates beyond this overflow double arithmetic in the
+// distance update; nothing sensible lives there.
+constexpr double kMaxCoordinate = 1e150;
+
+std::string edge_name(int a, int b) {
+  return "(" + std::to_string(std::min(a, b)) + ", " + std::to_string(std::max(a, b)) + ")";
+}
+
+// Counting sort of `count` items into buckets given by `key(i)` in [0, n_keys):
+// offsets (n_keys+1) and items grouped by key, each group in increasing i.
+template <class Key>
+void bucket(int count, int n_keys, Key key, std::vector<int>& offsets, std::vector<int>& items) {
+  offsets.assign(static_cast<size_t>(n_keys) + 1, 0);
+  for (int i = 0; i < count; ++i) ++offsets[key(i) + 1];
+  for (int k = 0; k < n_keys; ++k) offsets[k + 1] += offsets[k];
+  items.resize(count);
+  std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+  for (int i = 0; i < count; ++i) items[fill[key(i)]++] = i;
+}
+
+}  // namespace
+
+Mesh::Mesh(std::vector<glm::dvec3> positions, std::vector<int> face_offsets,
+           std::vector<int> face_vertices, const MeshOptions& options)
+    : positions_(std::move(positions)),
+      face_offsets_(std::move(face_offsets)),
+      face_vertices_(std::move(face_vertices)) {
+  validate_input();
+  build_corner_tables();
+  match_edges(options);
+  orient_pieces(options);
+  build_fans(options);
+}
+
+glm::dvec3 Mesh::face_normal(int f) const {
+  glm::dvec3 n(0.0);
+  const int b = face_begin(f), e = face_end(f);
+  // Newell's method about the first vertex keeps the sums well conditioned.
+  const glm::dvec3& o = positions_[face_vertices_[b]];
+  for (int c = b; c < e; ++c) {
+    const glm::dvec3 p = positions_[face_vertices_[c]] - o;
+    const glm::dvec3 q = positions_[face_vertices_[c + 1 < e ? c + 1 : b]] - o;
+    n += glm::dvec3(p.y * q.z - p.z * q.y, p.z * q.x - p.x * q.z, p.x * q.y - p.y * q.x);
+  }
+  return flipped_[f] ? -n : n;
+}
+
+// === Validation: everything that would make the adjacency meaningless.
+void Mesh::validate_input() const {
+  const int n = n_vertices();
+  for (int v = 0; v < n; ++v) {
+    for (int k = 0; k < 3; ++k) {
+      const double x = positions_[v][k];
+      if (!std::isfinite(x))
+        throw InvalidInput("vertex " + std::to_string(v) + " has a non-finite coordinate");
+      if (std::abs(x) > kMaxCoordinate)
+        throw InvalidInput("vertex " + std::to_string(v) + " has a coordinate beyond 1e150");
+    }
+  }
+  if (face_offsets_.empty()) throw InvalidInput("face_offsets is empty; it needs n_faces + 1 entries");
+  if (face_offsets_.front() != 0) throw InvalidInput("face_offsets[0] must be 0");
+  if (face_offsets_.back() != n_corners())
+    throw InvalidInput("face_offsets ends at " + std::to_string(face_offsets_.back()) +
+                       " but face_vertices has " + std::to_string(n_corners()) + " entries");
+  // Offsets first, so that nothing below reads past face_vertices.
+  for (int f = 0; f < n_faces(); ++f) {
+    const int size = face_offsets_[f + 1] - face_offsets_[f];
+    if (size < 3)
+      throw InvalidInput("face " + std::to_string(f) + " has " + std::to_string(size) +
+                         " vertices; a face needs at least 3");
+    if (face_offsets_[f + 1] > n_corners())
+      throw InvalidInput("face_offsets[" + std::to_string(f + 1) + "] = " + std::to_string(face_offsets_[f + 1]) +
+                         " exceeds the " + std::to_string(n_corners()) + " entries of face_vertices");
+  }
+  std::vector<int> seen;
+  for (int f = 0; f < n_faces(); ++f) {
+    for (int c = face_offsets_[f]; c < face_offsets_[f + 1]; ++c) {
+      const int v = face_vertices_[c];
+      if (v < 0 || v >= n)
+        throw InvalidInput("face " + std::to_string(f) + " uses vertex " + std::to_string(v) +
+                           ", out of range for " + std::to_string(n) + " vertices");
+    }
+    seen.assign(face_vertices_.begin() + face_offsets_[f], face_vertices_.begin() + face_offsets_[f + 1]);
+    std::sort(seen.begin(), seen.end());
+    const auto dup = std::adjacent_find(seen.begin(), seen.end());
+    if (dup != seen.end())
+      throw InvalidInput("face " + std::to_string(f) + " repeats vertex " + std::to_string(*dup));
+  }
+}
+
+void Mesh::build_corner_tables() {
+  corner_face_.resize(n_corners());
+  for (int f = 0; f < n_faces(); ++f)
+    std::fill(corner_face_.begin() + face_offsets_[f], corner_face_.begin() + face_offsets_[f + 1], f);
+  bucket(n_corners(), n_vertices(), [&](int c) { return face_vertices_[c]; }, vertex_corner_offsets_,
+         vertex_corners_);
+}
+
+// === Edges: pair the corners that hold the same undirected edge.
+// Bucketing by the lower endpoint keeps this linear; buckets hold one vertex's
+// few edges, so the per-bucket sort is cheap.
+void Mesh::match_edges(const MeshOptions& options) {
+  const int nc = n_corners();
+  edge_twin_.assign(nc, -1);
+  auto lo = [&](int c) { return std::min(face_vertices_[c], face_vertices_[next_corner(c)]); };
+  auto hi = [&](int c) { return std::max(face_vertices_[c], face_vertices_[next_corner(c)]); };
+  std::vector<int> offsets, items;
+  bucket(nc, n_vertices(), lo, offsets, items);
+  for (int v = 0; v < n_vertices(); ++v) {
+    auto* b = items.data() + offsets[v];
+    auto* e = items.data() + offsets[v + 1];
+    std::sort(b, e, [&](int x, int y) { return hi(x) < hi(y) || (hi(x) == hi(y) && x < y); });
+    for (auto* g = b; g < e;) {
+      auto* h = g + 1;
+      while (h < e && hi(*h) == hi(*g)) ++h;
+      const long count = h - g;
+      if (count == 2) {
+        edge_twin_[g[0]] = g[1];
+        edge_twin_[g[1]] = g[0];
+      } else if (count > 2) {
+        if (options.strict)
+          throw InvalidInput("edge " + edge_name(v, hi(*g)) + " is shared by " + std::to_string(count) +
+                             " faces (non-manifold)");
+        ++defects_.nonmanifold_edges;
+      }
+      g = h;
+    }
+  }
+}
+
+// === Orientation. Faces joined by edges that they run in opposite directions
+// already agree; those form patches, which keep the caller's orientation. Patches
+// are then flipped as wholes to agree across the remaining edges, breadth-first
+// per piece. An edge that still disagrees (a Moebius-like piece) is cut.
+void Mesh::orient_pieces(const MeshOptions& options) {
+  const int nf = n_faces();
+  auto same_direction = [&](int c, int t) { return face_vertices_[c] == face_vertices_[t]; };
+  auto refuse = [&](int c, int t) {
+    throw InvalidInput("face " + std::to_string(corner_face_[t]) + " is oriented against face " +
+                       std::to_string(corner_face_[c]) + " across edge " +
+                       edge_name(face_vertices_[c], face_vertices_[next_corner(c)]));
+  };
+
+  // Patches: flood fill through agreeing edges.
+  std::vector<int> patch(nf, -1), queue;
+  int n_patches = 0;
+  for (int root = 0; root < nf; ++root) {
+    if (patch[root] >= 0) continue;
+    patch[root] = n_patches;
+    queue.assign(1, root);
+    for (size_t q = 0; q < queue.size(); ++q) {
+      const int f = queue[q];
+      for (int c = face_offsets_[f]; c < face_offsets_[f + 1]; ++c) {
+        const int t = edge_twin_[c];
+        if (t < 0 || same_direction(c, t)) continue;
+        const int g = corner_face_[t];
+        if (patch[g] < 0) {
+          patch[g] = n_patches;
+          queue.push_back(g);
+        }
+      }
+    }
+    ++n_patches;
+  }
+
+  // Patch graph over disagreeing edges; patches numbered by their lowest face.
+  std::vector<int> patch_size(n_patches, 0);
+  for (int f = 0; f < nf; ++f) ++patch_size[patch[f]];
+  std::vector<std::vector<int>> crossing(n_patches);  // corners c on disagreeing edges, by c's patch
+  for (int c = 0; c < n_corners(); ++c) {
+    const int t = edge_twin_[c];
+    if (t < 0 || !same_direction(c, t)) continue;
+    if (options.strict) refuse(c, t);
+    if (patch[corner_face_[c]] == patch[corner_face_[t]]) {
+      if (c < t) ++defects_.orientation_cuts;  // disagrees inside one patch: no flip can help
+      edge_twin_[c] = -1;
+      edge_twin_[t] = -1;
+      continue;
+    }
+    crossing[patch[corner_face_[c]]].push_back(c);
+  }
+
+  std::vector<int> patch_flip(n_patches, -1);
+  for (int root = 0; root < n_patches; ++root) {
+    if (patch_flip[root] >= 0) continue;
+    patch_flip[root] = 0;
+    queue.assign(1, root);
+    int n_piece = 0, n_flipped = 0;
+    for (size_t q = 0; q < queue.size(); ++q) {
+      const int p = queue[q];
+      n_piece += patch_size[p];
+      n_flipped += patch_flip[p] * patch_size[p];
+      for (const int c : crossing[p]) {
+        const int t = edge_twin_[c];
+        if (t < 0) continue;  // already cut from the other side
+        const int other = patch[corner_face_[t]];
+        const int wanted = 1 - patch_flip[p];
+        if (patch_flip[other] < 0) {
+          patch_flip[other] = wanted;
+          queue.push_back(other);
+        } else if (patch_flip[other] != wanted) {
+          edge_twin_[c] = -1;
+          edge_twin_[t] = -1;
+          ++defects_.orientation_cuts;
+        }
+      }
+    }
+    // The minority disagrees with its neighbours, whichever way the root faces.
+    defects_.flipped_faces += std::min(n_flipped, n_piece - n_flipped);
+  }
+  flipped_.resize(nf);
+  for (int f = 0; f < nf; ++f) flipped_[f] = static_cast<std::uint8_t>(patch_flip[patch[f]]);
+}
+
+// === Fans: walk each vertex's corners around it through manifold edges.
+void Mesh::build_fans(const MeshOptions& options) {
+  const int n = n_vertices();
+  const int nc = n_corners();
+  // The corner of the face across the edge represented by corner `rep`, at vertex v.
+  auto across = [&](int rep, int v) {
+    const int t = edge_twin_[rep];
+    if (t < 0) return -1;
+    return face_vertices_[t] == v ? t : next_corner(t);
+  };
+  // Counter-clockwise (internal orientation) the next face shares the incoming edge.
+  auto ccw_next = [&](int c) { return across(flipped_[corner_face_[c]] ? c : prev_corner(c), face_vertices_[c]); };
+  auto cw_next = [&](int c) { return across(flipped_[corner_face_[c]] ? prev_corner(c) : c, face_vertices_[c]); };
+
+  corner_node_.assign(nc, -1);
+  std::vector<int> fan_corners;
+  fan_corners.reserve(nc);
+  std::vector<int> fan_offsets{0};
+  std::vector<int> fan_vertex;
+  std::vector<std::uint8_t> fan_open;
+  std::vector<int> fan_node;
+  int n_extra = 0;
+
+  for (int v = 0; v < n; ++v) {
+    const int* vb = vertex_corners_begin(v);
+    const int* ve = vertex_corners_end(v);
+    const int degree = static_cast<int>(ve - vb);
+    int fans_here = 0;
+    for (const int* it = vb; it < ve; ++it) {
+      const int c0 = *it;
+      if (corner_node_[c0] >= 0) continue;
+      // Rewind clockwise to the start of an open fan, or detect a closed one.
+      int start = c0;
+      bool open = false;
+      for (int steps = 0;; ++steps) {
+        const int p = cw_next(start);
+        if (p < 0) { open = true; break; }
+        if (p == c0) { start = c0; break; }
+        if (steps > degree) break;  // only reachable on corrupt twins; keep what we have
+        start = p;
+      }
+      const int node = fans_here == 0 ? v : n + n_extra++;
+      ++fans_here;
+      int cur = start;
+      for (int steps = 0; cur >= 0 && corner_node_[cur] < 0 && steps <= degree; ++steps) {
+        corner_node_[cur] = node;
+        fan_corners.push_back(cur);
+        cur = ccw_next(cur);
+      }
+      fan_offsets.push_back(static_cast<int>(fan_corners.size()));
+      fan_vertex.push_back(v);
+      fan_open.push_back(open);
+      fan_node.push_back(node);
+    }
+    if (fans_here > 1) {
+      if (options.strict)
+        throw InvalidInput("vertex " + std::to_string(v) + " joins " + std::to_string(fans_here) +
+                           " separate fans of faces (non-manifold vertex)");
+      ++defects_.split_vertices;
+    }
+  }
+
+  // Lay the fans out by node id: node v first, extra fans after all vertices.
+  const int n_nodes_total = n + n_extra;
+  node_vertex_.resize(n_nodes_total);
+  node_boundary_.assign(n_nodes_total, 0);
+  node_corner_offsets_.assign(static_cast<size_t>(n_nodes_total) + 1, 0);
+  for (int v = 0; v < n; ++v) node_vertex_[v] = v;
+  for (size_t k = 0; k < fan_node.size(); ++k) {
+    const int node = fan_node[k];
+    node_vertex_[node] = fan_vertex[k];
+    node_boundary_[node] = fan_open[k];
+    node_corner_offsets_[node + 1] = fan_offsets[k + 1] - fan_offsets[k];
+  }
+  for (int i = 0; i < n_nodes_total; ++i) node_corner_offsets_[i + 1] += node_corner_offsets_[i];
+  node_corners_.resize(fan_corners.size());
+  for (size_t k = 0; k < fan_node.size(); ++k)
+    std::copy(fan_corners.begin() + fan_offsets[k], fan_corners.begin() + fan_offsets[k + 1],
+              node_corners_.begin() + node_corner_offsets_[fan_node[k]]);
+}
+
+}  // namespace dgpc

@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+
+add_executable(dgpc_tests
+  native/shapes.cpp
+  native/test_support.cpp
+  native/mesh_test.cpp
+  native/geodesic_polar_test.cpp
+  native/mesh_io_test.cpp
+)
+target_link_libraries(dgpc_tests PRIVATE dgpc dgpc_io GTest::gtest GTest::gtest_main)
+target_compile_options(dgpc_tests PRIVATE -Wall -Wextra)
+include(GoogleTest)
+gtest_discover_tests(dgpc_tests DISCOVERY_TIMEOUT 60)
+
+if(DGPC_BUILD_CLI)
+  add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:dgpc_cli>)
+endif()

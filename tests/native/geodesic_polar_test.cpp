@@ -1,0 +1,576 @@
+#include "dgpc/geodesic_polar.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "dgpc/errors.h"
+#include "dgpc/graph_distance.h"
+#include "shapes.h"
+#include "test_support.h"
+
+namespace dgpc::test {
+namespace {
+
+constexpr double kExact = 1e-12;
+
+// Euclidean polar coordinates in the z = 0 plane about p, theta = 0 along `dir`,
+// counter-clockwise about +z (or clockwise when `mirror`).
+std::function<Expected(int)> planar_expected(const Mesh& mesh, glm::dvec3 p, glm::dvec3 dir, bool mirror = false) {
+  const double theta0 = std::atan2(dir.y, dir.x);
+  return [&mesh, p, theta0, mirror](int v) {
+    const glm::dvec3 d = mesh.position(v) - p;
+    Expected e;
+    e.r = std::hypot(d.x, d.y);
+    e.theta = (mirror ? -1.0 : 1.0) * (std::atan2(d.y, d.x) - theta0);
+    return e;
+  };
+}
+
+void expect_planar_vertex_source(const Mesh& mesh, int s) {
+  SCOPED_TRACE("vertex source " + std::to_string(s));
+  const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(s));
+  const glm::dvec3 dir = mesh.position(default_reference_vertex(mesh, s)) - mesh.position(s);
+  expect_polar(mesh, result, planar_expected(mesh, mesh.position(s), dir), kExact, kExact);
+}
+
+void expect_planar_edge_source(const Mesh& mesh, int a, int b, double t) {
+  SCOPED_TRACE("edge source " + std::to_string(a) + "-" + std::to_string(b));
+  const PolarCoordinates result = geodesic_polar(mesh, Source::on_edge(a, b, t));
+  const glm::dvec3 p = (1 - t) * mesh.position(a) + t * mesh.position(b);
+  expect_polar(mesh, result, planar_expected(mesh, p, mesh.position(b) - mesh.position(a)), kExact, kExact);
+}
+
+void expect_planar_face_source(const Mesh& mesh, int f, glm::dvec3 p) {
+  SCOPED_TRACE("face source " + std::to_string(f));
+  const PolarCoordinates result = geodesic_polar(mesh, Source::on_face(f, p));
+  EXPECT_EQ(result.resolved_source.kind, Source::Kind::Face);
+  const glm::dvec3 dir = mesh.position(mesh.corner_vertex(mesh.face_begin(f) + 1)) -
+                         mesh.position(mesh.corner_vertex(mesh.face_begin(f)));
+  expect_polar(mesh, result, planar_expected(mesh, p, dir), kExact, kExact);
+}
+
+glm::dvec3 face_point(const Mesh& mesh, int f, double wobble) {
+  // A point strictly inside a convex face: a weighted average of its vertices.
+  glm::dvec3 p(0.0);
+  double total = 0.0;
+  for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c) {
+    const double w = 1.0 + wobble * (c - mesh.face_begin(f));
+    p += w * mesh.position(mesh.corner_vertex(c));
+    total += w;
+  }
+  return p / total;
+}
+
+// Interior, boundary-edge and corner vertices; an interior and a boundary edge;
+// two face points.
+void expect_planar_exact(const Mesh& mesh, int interior, int boundary, int corner) {
+  expect_planar_vertex_source(mesh, interior);
+  expect_planar_vertex_source(mesh, boundary);
+  expect_planar_vertex_source(mesh, corner);
+  for (int c : {mesh.vertex_corners_begin(interior)[0], mesh.vertex_corners_begin(boundary)[0]}) {
+    const int a = mesh.corner_vertex(c), b = mesh.corner_vertex(mesh.next_corner(c));
+    expect_planar_edge_source(mesh, a, b, 0.3);
+  }
+  expect_planar_face_source(mesh, 0, face_point(mesh, 0, 0.3));
+  const int mid = mesh.n_faces() / 2;
+  expect_planar_face_source(mesh, mid, face_point(mesh, mid, 0.7));
+}
+
+// === Planar meshes: Euclidean polar coordinates, to 1e-12.
+
+TEST(PlanarExact, UniformTriangleGrid) {
+  const Mesh mesh = make_mesh(triangle_grid(8, 6));
+  expect_planar_exact(mesh, 3 * 9 + 4, 5, 0);
+}
+
+TEST(PlanarExact, AlternatingDiagonals) {
+  const Mesh mesh = make_mesh(triangle_grid(8, 8, 0.25, Diagonals::Alternating));
+  expect_planar_exact(mesh, 4 * 9 + 3, 9 * 4, 8);
+}
+
+TEST(PlanarExact, QuadGrid) {
+  const Mesh mesh = make_mesh(quad_grid(7, 6));
+  expect_planar_exact(mesh, 3 * 8 + 3, 3, 7 * 8 - 1);
+}
+
+TEST(PlanarExact, JitteredTriangleGrid) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const Mesh mesh = make_mesh(jittered_grid(10, 10, 0.22, seed));
+    expect_planar_exact(mesh, 5 * 11 + 5, 11 * 3, 10);
+  }
+}
+
+TEST(PlanarExact, MixedTrianglesQuadsHexagons) {
+  const Mesh mesh = make_mesh(mixed_polygon_mesh(3));
+  // Vertex 5 * 7 + 2 sits where hexagons, quads and triangles meet.
+  expect_planar_exact(mesh, 5 * 7 + 2, 7 * 4, 6);
+}
+
+TEST(PlanarExact, HoleFilledByPolygonFace) {
+  const Mesh mesh = make_mesh(grid_with_hole(10, 4, true));
+  expect_planar_exact(mesh, 2 * 11 + 2, 5, 0);
+  expect_planar_face_source(mesh, mesh.n_faces() - 1, {4.2, 5.7, 0.0});  // inside the n-gon
+}
+
+// Distance from a point to the square [lo, hi]^2.
+double distance_to_square(double x, double y, double lo, double hi) {
+  const double dx = std::max({lo - x, 0.0, x - hi}), dy = std::max({lo - y, 0.0, y - hi});
+  return std::hypot(dx, dy);
+}
+
+TEST(PlanarExact, OpenHoleExactWhereVisible) {
+  const int n = 12, hole = 4;
+  const Mesh mesh = make_mesh(grid_with_hole(n, hole, false));
+  const double lo = (n - hole) / 2, hi = lo + hole;
+  for (int s : {1 * 13 + 1, 6 * 13 + 2, 12}) {
+    SCOPED_TRACE(s);
+    const glm::dvec3 p = mesh.position(s);
+    const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(s));
+    const auto euclid = planar_expected(mesh, p, mesh.position(default_reference_vertex(mesh, s)) - p);
+    // Exact where the straight segment keeps two cells away from the hole; never shorter elsewhere.
+    expect_polar(mesh, result, [&](int v) {
+      Expected e = euclid(v);
+      const glm::dvec3 q = mesh.position(v);
+      double clearance = kInfinity;
+      for (int k = 0; k <= 400; ++k) {
+        const glm::dvec3 x = p + (q - p) * (k / 400.0);
+        clearance = std::min(clearance, distance_to_square(x.x, x.y, lo, hi));
+      }
+      e.check = clearance >= 2.0;
+      return e;
+    }, kExact, kExact, true);
+    for (size_t k = 0; k < result.vertices.size(); ++k)
+      EXPECT_GE(result.distance[k], euclid(result.vertices[k]).r * (1 - 1e-12));
+    EXPECT_EQ(result.vertices.size(), 13u * 13u - 9u);  // all but the isolated vertices inside the hole
+  }
+}
+
+// === Star-shaped, non-planar meshes: geodesics unfold to straight lines.
+
+TEST(StarShapedExact, ConeApexAtSeveralRefinements) {
+  const double gamma = std::acos(0.75);  // apex angle of each of the six faces
+  const double scale = kTwoPi / (6 * gamma);
+  const glm::dvec3 apex(0, 0, 1);
+  for (int k = 0; k <= 4; ++k) {
+    SCOPED_TRACE("refinements " + std::to_string(k));
+    const Mesh mesh = make_mesh(cone(k));
+    const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(0));
+    expect_polar(mesh, result, [&](int v) {
+      const glm::dvec3 p = mesh.position(v);
+      const double azimuth = std::fmod(std::atan2(p.y, p.x) + kTwoPi, kTwoPi);
+      const int t = std::min(5, static_cast<int>(azimuth / (kPi / 3)));
+      const glm::dvec3 bt(std::cos(t * kPi / 3), std::sin(t * kPi / 3), 0.0);
+      const glm::dvec3 a = bt - apex, d = p - apex;
+      Expected e;
+      e.r = glm::length(d);
+      e.theta = scale * (t * gamma + std::atan2(glm::length(glm::cross(a, d)), glm::dot(a, d)));
+      return e;
+    }, kExact, kExact);
+  }
+}
+
+// Polar angle at the cube corner: the three right angles scaled by 4/3.
+Expected corner_expected(const glm::dvec3& p) {
+  Expected e;
+  e.r = glm::length(p);
+  const double s = 4.0 / 3.0;
+  if (p.z == 0.0) e.theta = s * std::atan2(p.y, p.x);
+  else if (p.x == 0.0) e.theta = s * (kPi / 2 + std::atan2(p.z, p.y));
+  else e.theta = s * (kPi + std::atan2(p.x, p.z));
+  return e;
+}
+
+TEST(StarShapedExact, CubeCorner) {
+  for (int n : {1, 3, 6}) {
+    const Mesh mesh = make_mesh(cube_corner(n));
+    const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(0));
+    expect_polar(mesh, result, [&](int v) { return corner_expected(mesh.position(v)); }, kExact, kExact);
+  }
+}
+
+// Cube corner seen from a point s = (sx, 0, 0) on the x axis, in the unfolding
+// onto z = 0: the y = 0 face goes to (x, -z); the x = 0 face has two unfoldings,
+// across the y axis (-z, y) and across the z axis (-y, -z); the shorter wins.
+// `ambiguous` marks x = 0 vertices near the cut locus, where both are nearly equal.
+Expected corner_from_axis(const glm::dvec3& p, double sx, double theta_ref, double cut_margin) {
+  glm::dvec2 q;
+  Expected e;
+  if (p.z == 0.0) {
+    q = {p.x, p.y};
+  } else if (p.y == 0.0) {
+    q = {p.x, -p.z};
+  } else {
+    const glm::dvec2 a(-p.z, p.y), b(-p.y, -p.z), s(sx, 0.0);
+    q = glm::length(a - s) <= glm::length(b - s) ? a : b;
+    e.check_theta = std::abs(p.y - p.z) > cut_margin;
+  }
+  e.r = std::hypot(q.x - sx, q.y);
+  e.theta = std::atan2(q.y, q.x - sx) - theta_ref;
+  return e;
+}
+
+TEST(BoundarySource, CurvedOpenMeshVertexAndEdge) {
+  // The published code runs the ring along the boundary loop here and is 36% off.
+  const int n = 6;
+  const Mesh mesh = make_mesh(cube_corner(n));
+  int s = -1, next = -1;
+  for (int v = 0; v < mesh.n_vertices(); ++v) {
+    if (mesh.position(v) == glm::dvec3(1, 0, 0)) s = v;
+    if (mesh.position(v) == glm::dvec3(1.0 - 1.0 / n, 0, 0)) next = v;
+  }
+  ASSERT_GE(s, 0);
+  ASSERT_TRUE(mesh.node_is_boundary(s));
+  const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(s));
+  // Default direction: toward (1, 1/n, 0), i.e. +y in the unfolding.
+  expect_polar(mesh, result, [&](int v) { return corner_from_axis(mesh.position(v), 1.0, kPi / 2, 2.0 / n); },
+               kExact, kExact);
+  // A point on the x-axis edge: the hinge of the z = 0 and y = 0 faces. Along a->b is -x.
+  const PolarCoordinates on_edge = geodesic_polar(mesh, Source::on_edge(s, next, 0.25));
+  const double sx = 1.0 - 0.25 / n;
+  expect_polar(mesh, on_edge, [&](int v) { return corner_from_axis(mesh.position(v), sx, kPi, 2.0 / n); }, kExact,
+               kExact);
+}
+
+TEST(HingeSource, FoldedGridIsExactFromTheFold) {
+  // The published code seeds one face of the edge and is 23% off across it.
+  const Mesh mesh = make_mesh(folded_grid(8, 6, 4, 1.1));
+  // Unfold: a vertex at arc length u from the fold line lies at x = 4 + u in the plane.
+  auto unfold = [&](int v) {
+    const glm::dvec3 p = mesh.position(v);
+    return p.x > 4.0 || p.z > 0.0 ? glm::dvec3(4.0 + std::hypot(p.x - 4.0, p.z), p.y, 0.0) : p;
+  };
+  const int a = 2 * 9 + 4, b = 3 * 9 + 4;  // an edge on the fold
+  for (double t : {0.5, 0.1}) {
+    const PolarCoordinates result = geodesic_polar(mesh, Source::on_edge(a, b, t));
+    const glm::dvec3 p = (1 - t) * unfold(a) + t * unfold(b);
+    expect_polar(mesh, result, [&](int v) {
+      const glm::dvec3 d = unfold(v) - p;
+      Expected e;
+      e.r = std::hypot(d.x, d.y);
+      e.theta = std::atan2(d.y, d.x) - kPi / 2;  // a -> b is +y
+      return e;
+    }, kExact, kExact);
+  }
+  // Vertex and face sources on either side are exact too.
+  for (int s : {a, 3 * 9 + 2, 3 * 9 + 7}) {
+    const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(s));
+    const glm::dvec3 p = unfold(s), ref = unfold(default_reference_vertex(mesh, s)) - p;
+    expect_polar(mesh, result, [&](int v) {
+      const glm::dvec3 d = unfold(v) - p;
+      Expected e;
+      e.r = std::hypot(d.x, d.y);
+      e.theta = std::atan2(d.y, d.x) - std::atan2(ref.y, ref.x);
+      return e;
+    }, kExact, kExact);
+  }
+}
+
+// === Hemisphere: errors against the smooth sphere shrink under refinement.
+
+TEST(Hemisphere, ErrorsDecreaseUnderRefinement) {
+  double previous_r = kInfinity, previous_theta = kInfinity;
+  for (int k = 1; k <= 5; ++k) {
+    const Mesh mesh = make_mesh(hemisphere(k));
+    const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(0));
+    ASSERT_EQ(static_cast<int>(result.vertices.size()), mesh.n_vertices());
+    double max_r = 0.0, max_theta = 0.0;
+    for (size_t i = 0; i < result.vertices.size(); ++i) {
+      const glm::dvec3 p = mesh.position(result.vertices[i]);
+      const double r = std::atan2(std::hypot(p.x, p.y), p.z);
+      max_r = std::max(max_r, std::abs(result.distance[i] - r));
+      if (r > 0) max_theta = std::max(max_theta, std::abs(angle_diff(result.angle[i], std::atan2(p.y, p.x))));
+    }
+    RecordProperty("max_r_" + std::to_string(k), std::to_string(max_r));
+    EXPECT_LT(max_r, previous_r) << "refinement " << k;
+    EXPECT_LT(max_theta, previous_theta) << "refinement " << k;
+    previous_r = max_r;
+    previous_theta = max_theta;
+  }
+  // Bounds that any convergent method meets at ~3k vertices: under 1% of the
+  // hemisphere's radius pi/2 and a few hundredths of a radian.
+  EXPECT_LT(previous_r, 0.01 * kPi / 2);
+  EXPECT_LT(previous_theta, 0.05);
+}
+
+// === Invariance under rigid motion and uniform scaling.
+
+TEST(Invariance, RigidMotionAndScaling) {
+  const Arrays base = noisy_grid(12, 0.05, 5);
+  const Mesh mesh = make_mesh(base);
+  const double size = mesh_size(mesh);
+  const glm::dvec3 axis = glm::normalize(glm::dvec3(0.3, -0.5, 0.8));
+  const double angle = 0.7;
+  for (double scale : {1.0, 1e-3, 3.7, 1e4}) {
+    const auto motion = [&](const glm::dvec3& p) {
+      // Rodrigues rotation, then scale and translate.
+      const glm::dvec3 r = p * std::cos(angle) + glm::cross(axis, p) * std::sin(angle) +
+                           axis * glm::dot(axis, p) * (1 - std::cos(angle));
+      // The offset scales too: a translation much larger than the mesh would
+      // cost input precision, not test the algorithm.
+      return scale * (r + glm::dvec3(5.0, -2.0, 11.0));
+    };
+    const Mesh moved = make_mesh(transformed(base, motion));
+    const std::vector<Source> sources = {Source::at_vertex(6 * 13 + 6), Source::on_edge(6 * 13 + 6, 6 * 13 + 7, 0.4),
+                                         Source::on_face(100, face_point(mesh, 100, 0.2)),
+                                         Source::at_vertex(0)};
+    for (const Source& s : sources) {
+      Source ms = s;
+      ms.point = motion(s.point);
+      const PolarCoordinates a = geodesic_polar(mesh, s);
+      const PolarCoordinates b = geodesic_polar(moved, ms);
+      ASSERT_EQ(a.vertices, b.vertices);
+      for (size_t k = 0; k < a.vertices.size(); ++k) {
+        EXPECT_NEAR(a.distance[k], b.distance[k] / scale, 1e-12 * size) << "vertex " << a.vertices[k];
+        EXPECT_NEAR(angle_diff(a.angle[k], b.angle[k]), 0.0, 1e-12) << "vertex " << a.vertices[k];
+      }
+    }
+  }
+}
+
+// === Base direction and orientation.
+
+TEST(Direction, GivenDirectionRotatesTheta) {
+  const Mesh mesh = make_mesh(triangle_grid(6, 6));
+  const int s = 3 * 7 + 3;
+  GeodesicPolarOptions options;
+  options.direction = glm::dvec3(1.0, 1.0, 0.7);  // projected into the tangent plane: (1, 1, 0)
+  const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(s), options);
+  expect_polar(mesh, result, planar_expected(mesh, mesh.position(s), {1, 1, 0}), kExact, kExact);
+  EXPECT_NEAR(glm::length(result.frame.e1 - glm::normalize(glm::dvec3(1, 1, 0))), 0.0, 1e-15);
+  EXPECT_NEAR(glm::length(result.frame.normal - glm::dvec3(0, 0, 1)), 0.0, 1e-15);
+  EXPECT_NEAR(glm::length(result.frame.e2 - glm::normalize(glm::dvec3(-1, 1, 0))), 0.0, 1e-15);
+
+  const PolarCoordinates on_edge = geodesic_polar(mesh, Source::on_edge(s, s + 1, 0.5), options);
+  expect_polar(mesh, on_edge, planar_expected(mesh, mesh.position(s) + glm::dvec3(0.5, 0, 0), {1, 1, 0}), kExact,
+               kExact);
+  const glm::dvec3 p = face_point(mesh, 7, 0.1);
+  const PolarCoordinates on_face = geodesic_polar(mesh, Source::on_face(7, p), options);
+  expect_polar(mesh, on_face, planar_expected(mesh, p, {1, 1, 0}), kExact, kExact);
+
+  // On a boundary vertex the direction may point into the open gap.
+  options.direction = glm::dvec3(0.0, -1.0, 0.0);
+  const PolarCoordinates boundary = geodesic_polar(mesh, Source::at_vertex(3), options);
+  expect_polar(mesh, boundary, planar_expected(mesh, mesh.position(3), {0, -1, 0}), kExact, kExact);
+}
+
+TEST(Direction, ParallelToNormalIsRefused) {
+  const Mesh mesh = make_mesh(triangle_grid(3, 3));
+  GeodesicPolarOptions options;
+  options.direction = glm::dvec3(0, 0, 2);
+  for (const Source& s : {Source::at_vertex(5), Source::on_edge(5, 6, 0.5), Source::on_face(3, face_point(mesh, 3, 0))})
+    expect_invalid([&] { geodesic_polar(mesh, s, options); }, "parallel to the surface normal");
+}
+
+TEST(Direction, ThetaFollowsTheCallersOrientation) {
+  // Reverse every face: theta must now run clockwise about +z.
+  Arrays a = triangle_grid(5, 5);
+  for (size_t f = 1; f < a.face_offsets.size(); ++f)
+    std::reverse(a.face_vertices.begin() + a.face_offsets[f - 1], a.face_vertices.begin() + a.face_offsets[f]);
+  const Mesh mesh = make_mesh(a);
+  EXPECT_EQ(mesh.defects().flipped_faces, 0);
+  const int s = 2 * 6 + 2;
+  const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(s));
+  const glm::dvec3 ref = mesh.position(default_reference_vertex(mesh, s)) - mesh.position(s);
+  expect_polar(mesh, result, planar_expected(mesh, mesh.position(s), ref, true), kExact, kExact);
+  EXPECT_NEAR(result.frame.normal.z, -1.0, 1e-15);
+}
+
+// === Tolerated defects leave the clean side exact.
+
+TEST(Defects, FinFlippedFaceAndBowTieStayExactOnTheCleanSide) {
+  {
+    const Arrays a = grid_with_fin();
+    const int top = 49;
+    const Mesh mesh = make_mesh(a);
+    for (int s : {8, 24}) {  // away from the fin, and on it
+      const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(s));
+      const glm::dvec3 ref = mesh.position(default_reference_vertex(mesh, s)) - mesh.position(s);
+      const auto grid = planar_expected(mesh, mesh.position(s), ref);
+      expect_polar(mesh, result, [&](int v) {
+        Expected e = grid(v);
+        e.check = v != top;
+        return e;
+      }, kExact, kExact);
+    }
+  }
+  {
+    Arrays a = triangle_grid(6, 6);
+    std::swap(a.face_vertices[3 * 40 + 1], a.face_vertices[3 * 40 + 2]);
+    const Mesh mesh = make_mesh(a);
+    ASSERT_EQ(mesh.defects().flipped_faces, 1);
+    expect_planar_vertex_source(mesh, 8);
+    // Source on the flipped face's vertex whose lowest face is the flipped one:
+    // theta follows that face's (clockwise) orientation.
+    const int f = 40, s = a.face_vertices[3 * f];
+    int lowest = -1;
+    for (int g = 0; g < mesh.n_faces() && lowest < 0; ++g)
+      for (int c = mesh.face_begin(g); c < mesh.face_end(g); ++c)
+        if (mesh.corner_vertex(c) == s) lowest = g;
+    if (lowest == f) {
+      const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(s));
+      const glm::dvec3 ref = mesh.position(default_reference_vertex(mesh, s)) - mesh.position(s);
+      expect_polar(mesh, result, planar_expected(mesh, mesh.position(s), ref, true), kExact, kExact);
+    }
+  }
+  {
+    // Bow-tie: two grids sharing vertex 15. A source in the first grid is exact
+    // there; the second grid is cut off at the split vertex.
+    const Mesh mesh = make_mesh(bowtie());
+    const int base = 16;
+    ASSERT_EQ(mesh.defects().split_vertices, 1);
+    const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(5));
+    const glm::dvec3 ref = mesh.position(default_reference_vertex(mesh, 5)) - mesh.position(5);
+    const auto grid = planar_expected(mesh, mesh.position(5), ref);
+    expect_polar(mesh, result, [&](int v) {
+      Expected e = grid(v);
+      e.check = v < base;
+      return e;
+    }, kExact, kExact);
+    EXPECT_EQ(static_cast<int>(result.vertices.size()), base);
+  }
+}
+
+// === Sweep: every fixture, every source kind; all values finite and bounded.
+
+TEST(Sweep, EveryFixtureEverySourceKind) {
+  for (const NamedMesh& fixture : all_fixtures()) {
+    SCOPED_TRACE(fixture.name);
+    const Mesh mesh = make_mesh(fixture.arrays);
+    const double size = mesh_size(mesh);
+    GeodesicPolarSolver solver(mesh);
+    GraphDistanceSolver graph(mesh);
+    const bool planar_faces = fixture.name.rfind("nonplanar", 0) != 0;
+    std::vector<Source> sources;
+    for (int v : {0, mesh.n_vertices() / 2, mesh.n_vertices() - 1}) sources.push_back(Source::at_vertex(v));
+    for (int f : {0, mesh.n_faces() / 3, mesh.n_faces() - 1}) {
+      const int c = mesh.face_begin(f);
+      sources.push_back(Source::on_edge(mesh.corner_vertex(c), mesh.corner_vertex(c + 1), 0.37));
+      sources.push_back(Source::on_face(f, face_point(mesh, f, 0.25)));
+    }
+    for (const Source& s : sources) {
+      const PolarCoordinates result = solver.compute(s);
+      ASSERT_FALSE(result.vertices.empty());
+      // Upper bound: a seeded vertex's r plus the edge-path distance from it.
+      std::vector<std::pair<int, double>> seeds;
+      glm::dvec3 p;
+      const Source& rs = result.resolved_source;
+      if (rs.kind == Source::Kind::Vertex) {
+        p = mesh.position(rs.vertex);
+        seeds.push_back({rs.vertex, 0.0});
+      } else {
+        p = rs.kind == Source::Kind::Edge ? (1 - rs.t) * mesh.position(rs.edge_a) + rs.t * mesh.position(rs.edge_b)
+                                          : rs.point;
+        const std::vector<int> ends =
+            rs.kind == Source::Kind::Edge ? std::vector<int>{rs.edge_a, rs.edge_b} : std::vector<int>{};
+        for (int v : ends) seeds.push_back({v, glm::length(mesh.position(v) - p)});
+        if (rs.kind == Source::Kind::Face)
+          for (int c = mesh.face_begin(rs.face); c < mesh.face_end(rs.face); ++c)
+            seeds.push_back({mesh.corner_vertex(c), glm::length(mesh.position(mesh.corner_vertex(c)) - p)});
+      }
+      std::map<int, double> bound;
+      for (const auto& [v, r0] : seeds) {
+        const GraphDistances g = graph.compute(v);
+        for (size_t k = 0; k < g.vertices.size(); ++k) {
+          auto it = bound.find(g.vertices[k]);
+          const double b = r0 + g.distance[k];
+          if (it == bound.end() || b < it->second) bound[g.vertices[k]] = b;
+        }
+      }
+      for (size_t k = 0; k < result.vertices.size(); ++k) {
+        const int v = result.vertices[k];
+        const double r = result.distance[k], theta = result.angle[k];
+        ASSERT_TRUE(std::isfinite(r) && std::isfinite(theta)) << "vertex " << v;
+        EXPECT_GE(theta, 0.0);
+        EXPECT_LT(theta, kTwoPi);
+        if (planar_faces) {
+          EXPECT_GE(r, glm::length(mesh.position(v) - p) - 1e-9 * size) << "vertex " << v;
+        }
+        auto it = bound.find(v);
+        if (it != bound.end()) {
+          EXPECT_LE(r, it->second * (1 + 1e-9) + 1e-12 * size) << "vertex " << v;
+        }
+      }
+      for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_TRUE(std::isfinite(result.frame.e1[axis]) && std::isfinite(result.frame.e2[axis]) &&
+                    std::isfinite(result.frame.normal[axis]));
+      }
+    }
+  }
+}
+
+// === The reusable solver: local queries cost what they touch.
+
+TEST(Solver, ReuseGivesFreshResultsAndLocalQueriesStayLocal) {
+  const Mesh mesh = make_mesh(triangle_grid(120, 120, 0.01));
+  GeodesicPolarSolver solver(mesh);
+  const Source center = Source::at_vertex(60 * 121 + 60);
+  const PolarCoordinates full = solver.compute(center);
+  EXPECT_EQ(static_cast<int>(full.vertices.size()), mesh.n_vertices());
+  GeodesicPolarOptions local;
+  local.max_distance = 0.05;
+  const PolarCoordinates small = solver.compute(center, local);
+  EXPECT_LT(small.vertices.size(), 200u);
+  EXPECT_LE(small.stats.popped, static_cast<std::int64_t>(small.vertices.size()));
+  const PolarCoordinates fresh = geodesic_polar(mesh, center, local);
+  EXPECT_EQ(small.vertices, fresh.vertices);
+  EXPECT_EQ(small.distance, fresh.distance);
+  EXPECT_EQ(small.angle, fresh.angle);
+  // Inside the radius the values are the exact ones; beyond it nothing is expanded.
+  const auto euclid = planar_expected(mesh, mesh.position(60 * 121 + 60),
+                                      mesh.position(default_reference_vertex(mesh, 60 * 121 + 60)) -
+                                          mesh.position(60 * 121 + 60));
+  for (size_t k = 0; k < small.vertices.size(); ++k) {
+    const Expected e = euclid(small.vertices[k]);
+    EXPECT_LT(small.distance[k], local.max_distance + 0.02);
+    if (e.r < local.max_distance - 0.02) {
+      EXPECT_NEAR(small.distance[k], e.r, 1e-14);
+    }
+  }
+  EXPECT_GT(full.stats.step_ratio, 0.0);
+  EXPECT_LE(full.stats.step_ratio, 1.1);
+}
+
+// === Bad sources and options are refused, naming what is wrong.
+
+TEST(Validation, SourcesAndOptions) {
+  const Mesh mesh = make_mesh(triangle_grid(3, 3));
+  expect_invalid([&] { geodesic_polar(mesh, Source::at_vertex(16)); }, "source vertex 16 is out of range");
+  expect_invalid([&] { geodesic_polar(mesh, Source::on_edge(0, 16, 0.5)); }, "out of range");
+  expect_invalid([&] { geodesic_polar(mesh, Source::on_edge(0, 15, 0.5)); }, "vertices 0 and 15 share no edge");
+  expect_invalid([&] { geodesic_polar(mesh, Source::on_edge(0, 1, 1.5)); }, "outside [0, 1]");
+  expect_invalid([&] { geodesic_polar(mesh, Source::on_face(18, {0, 0, 0})); }, "face source 18 is out of range");
+  expect_invalid([&] { geodesic_polar(mesh, Source::on_face(0, {0.5, 0.1, 0.3})); }, "away from the plane of face 0");
+  expect_invalid([&] { geodesic_polar(mesh, Source::on_face(0, {0.1, 0.5, 0.0})); }, "outside face 0");
+  GeodesicPolarOptions bad;
+  bad.eps = -1;
+  expect_invalid([&] { geodesic_polar(mesh, Source::at_vertex(0), bad); }, "eps must be");
+  bad = {};
+  bad.max_distance = 0;
+  expect_invalid([&] { geodesic_polar(mesh, Source::at_vertex(0), bad); }, "max_distance must be > 0");
+  bad = {};
+  bad.direction = glm::dvec3(0.0);
+  expect_invalid([&] { geodesic_polar(mesh, Source::at_vertex(0), bad); }, "direction must be");
+}
+
+TEST(Snapping, FacePointsNearVerticesAndEdgesSnapRelatively) {
+  for (double h : {1.0, 1e-4, 1e5}) {
+    const Mesh mesh = make_mesh(triangle_grid(4, 4, h));
+    // Face 0 is (0, 1, 6): points within 1e-6 of the local edge length snap.
+    const PolarCoordinates at_vertex = geodesic_polar(mesh, Source::on_face(0, {h * 1e-8, h * 0.5e-8, 0}));
+    EXPECT_EQ(at_vertex.resolved_source.kind, Source::Kind::Vertex);
+    EXPECT_EQ(at_vertex.resolved_source.vertex, 0);
+    const PolarCoordinates at_edge = geodesic_polar(mesh, Source::on_face(0, {h * 0.5, h * 1e-8, 0}));
+    EXPECT_EQ(at_edge.resolved_source.kind, Source::Kind::Edge);
+    EXPECT_NEAR(at_edge.resolved_source.t, 0.5, 1e-12);
+    const PolarCoordinates inside = geodesic_polar(mesh, Source::on_face(0, {h * 0.5, h * 1e-3, 0}));
+    EXPECT_EQ(inside.resolved_source.kind, Source::Kind::Face);
+  }
+}
+
+}  // namespace
+}  // namespace dgpc::test

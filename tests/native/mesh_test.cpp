@@ -1,0 +1,161 @@
+#include "dgpc/mesh.h"
+
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "dgpc/errors.h"
+#include "shapes.h"
+#include "test_support.h"
+
+namespace dgpc::test {
+namespace {
+
+Arrays one_triangle() {
+  Arrays a;
+  a.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  a.face_offsets = {0, 3};
+  a.face_vertices = {0, 1, 2};
+  return a;
+}
+
+// === Input errors: each names what is at fault.
+
+TEST(MeshValidation, IndexOutOfRange) {
+  Arrays a = one_triangle();
+  a.face_vertices[2] = 3;
+  expect_invalid([&] { make_mesh(a); }, "face 0 uses vertex 3, out of range");
+  a.face_vertices[2] = -1;
+  expect_invalid([&] { make_mesh(a); }, "face 0 uses vertex -1");
+}
+
+TEST(MeshValidation, FaceWithTooFewVertices) {
+  Arrays a = one_triangle();
+  a.face_offsets = {0, 3, 5};
+  a.face_vertices = {0, 1, 2, 0, 1};
+  expect_invalid([&] { make_mesh(a); }, "face 1 has 2 vertices");
+}
+
+TEST(MeshValidation, RepeatedVertexInFace) {
+  Arrays a = one_triangle();
+  a.positions.push_back({1, 1, 0});
+  a.face_offsets = {0, 3, 7};
+  a.face_vertices = {0, 1, 2, 1, 3, 2, 3};
+  expect_invalid([&] { make_mesh(a); }, "face 1 repeats vertex 3");
+}
+
+TEST(MeshValidation, NonFiniteCoordinate) {
+  Arrays a = one_triangle();
+  a.positions[1].y = std::numeric_limits<double>::quiet_NaN();
+  expect_invalid([&] { make_mesh(a); }, "vertex 1 has a non-finite coordinate");
+  a.positions[1].y = std::numeric_limits<double>::infinity();
+  expect_invalid([&] { make_mesh(a); }, "vertex 1 has a non-finite coordinate");
+  a.positions[1].y = 1e200;
+  expect_invalid([&] { make_mesh(a); }, "vertex 1 has a coordinate beyond");
+}
+
+TEST(MeshValidation, MalformedOffsets) {
+  Arrays a = one_triangle();
+  a.face_offsets = {};
+  expect_invalid([&] { make_mesh(a); }, "face_offsets is empty");
+  a.face_offsets = {1, 3};
+  expect_invalid([&] { make_mesh(a); }, "face_offsets[0] must be 0");
+  a.face_offsets = {0, 2};
+  expect_invalid([&] { make_mesh(a); }, "face_offsets ends at 2");
+  a.face_offsets = {0, 4, 3};
+  expect_invalid([&] { make_mesh(a); }, "face_offsets[1] = 4 exceeds the 3 entries");
+  a.face_offsets = {0, 3, 3};
+  expect_invalid([&] { make_mesh(a); }, "face 1 has 0 vertices");
+}
+
+TEST(MeshValidation, IsolatedVerticesAndComponentsAreFine) {
+  Arrays a = triangle_grid(2, 2);
+  a.positions.push_back({9, 9, 9});  // isolated
+  const int shift = static_cast<int>(a.positions.size());
+  Arrays b = triangle_grid(1, 1);
+  for (auto& p : b.positions) a.positions.push_back(p + glm::dvec3(20, 0, 0));
+  for (size_t f = 1; f < b.face_offsets.size(); ++f) {
+    for (int c = b.face_offsets[f - 1]; c < b.face_offsets[f]; ++c) a.face_vertices.push_back(b.face_vertices[c] + shift);
+    a.face_offsets.push_back(static_cast<int>(a.face_vertices.size()));
+  }
+  const Mesh mesh = make_mesh(a, MeshOptions{true});
+  EXPECT_FALSE(mesh.defects().any());
+  EXPECT_EQ(mesh.node_degree(shift - 1), 0);
+}
+
+// === Adjacency
+
+TEST(MeshAdjacency, FansAreCounterClockwiseAndBoundariesDetected) {
+  const Mesh mesh = make_mesh(triangle_grid(4, 3));
+  EXPECT_EQ(mesh.n_nodes(), mesh.n_vertices());
+  for (int v = 0; v < mesh.n_vertices(); ++v) {
+    const int i = v % 5, j = v / 5;
+    const bool boundary = i == 0 || i == 4 || j == 0 || j == 3;
+    EXPECT_EQ(mesh.node_is_boundary(v), boundary) << v;
+    const int* fan = mesh.node_corners_begin(v);
+    const int m = mesh.node_degree(v);
+    for (int t = 0; t < m; ++t) {
+      const int c = fan[t];
+      const glm::dvec3 p = mesh.position(v);
+      const glm::dvec3 a = mesh.position(mesh.corner_vertex(mesh.next_corner(c))) - p;
+      const glm::dvec3 b = mesh.position(mesh.corner_vertex(mesh.prev_corner(c))) - p;
+      EXPECT_GT(glm::cross(a, b).z, 0.0);  // each corner is counter-clockwise about +z
+      if (t + 1 < m) {                     // consecutive corners share an edge, turning counter-clockwise
+        EXPECT_EQ(mesh.corner_vertex(mesh.prev_corner(c)), mesh.corner_vertex(mesh.next_corner(fan[t + 1])));
+      }
+    }
+  }
+}
+
+TEST(MeshAdjacency, PolygonFacesKeepTheirSize) {
+  const Mesh mesh = make_mesh(mixed_polygon_mesh(2));
+  int hexagons = 0, quads = 0, triangles = 0;
+  for (int f = 0; f < mesh.n_faces(); ++f) {
+    hexagons += mesh.face_size(f) == 6;
+    quads += mesh.face_size(f) == 4;
+    triangles += mesh.face_size(f) == 3;
+  }
+  EXPECT_GT(hexagons, 0);
+  EXPECT_GT(quads, 0);
+  EXPECT_GT(triangles, 0);
+  EXPECT_FALSE(mesh.defects().any());
+}
+
+// === Tolerated defects: counted, and refused in strict mode.
+
+TEST(MeshDefects, NonManifoldEdgeIsCut) {
+  const Mesh mesh = make_mesh(grid_with_fin());
+  EXPECT_EQ(mesh.defects().nonmanifold_edges, 1);
+  EXPECT_EQ(mesh.defects().split_vertices, 2);  // the fin's corners at the edge form their own fans
+  expect_invalid([&] { make_mesh(grid_with_fin(), MeshOptions{true}); }, "edge (24, 25) is shared by 3 faces");
+}
+
+TEST(MeshDefects, FlippedFaceIsReorientedWithoutTouchingInput) {
+  Arrays a = triangle_grid(4, 4);
+  std::swap(a.face_vertices[3 * 10 + 1], a.face_vertices[3 * 10 + 2]);
+  const Mesh mesh = make_mesh(a);
+  EXPECT_EQ(mesh.defects().flipped_faces, 1);
+  EXPECT_TRUE(mesh.is_flipped(10));
+  EXPECT_EQ(mesh.corner_vertex(3 * 10 + 1), a.face_vertices[3 * 10 + 1]);  // caller order kept
+  EXPECT_EQ(mesh.n_nodes(), mesh.n_vertices());
+  expect_invalid([&] { make_mesh(a, MeshOptions{true}); }, "is oriented against face");
+}
+
+TEST(MeshDefects, BowTieVertexIsSplit) {
+  const Mesh mesh = make_mesh(bowtie());
+  EXPECT_EQ(mesh.defects().split_vertices, 1);
+  EXPECT_EQ(mesh.n_nodes(), mesh.n_vertices() + 1);
+  EXPECT_EQ(mesh.node_vertex(mesh.n_vertices()), 15);
+  expect_invalid([&] { make_mesh(bowtie(), MeshOptions{true}); }, "vertex 15 joins 2 separate fans");
+}
+
+TEST(MeshDefects, NonOrientablePieceIsCut) {
+  const Mesh mesh = make_mesh(moebius(12));
+  EXPECT_EQ(mesh.defects().orientation_cuts, 1);
+  expect_invalid([&] { make_mesh(moebius(12), MeshOptions{true}); }, "is oriented against face");
+}
+
+}  // namespace
+}  // namespace dgpc::test

@@ -1,0 +1,66 @@
+#include "test_support.h"
+
+#include <algorithm>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "dgpc/errors.h"
+
+namespace dgpc::test {
+
+double mesh_size(const Mesh& mesh) {
+  glm::dvec3 lo(kInfinity), hi(-kInfinity);
+  for (const auto& p : mesh.positions()) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  return glm::length(hi - lo);
+}
+
+int default_reference_vertex(const Mesh& mesh, int v) {
+  for (int f = 0; f < mesh.n_faces(); ++f)
+    for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c)
+      if (mesh.corner_vertex(c) == v) return mesh.corner_vertex(c + 1 < mesh.face_end(f) ? c + 1 : mesh.face_begin(f));
+  return -1;
+}
+
+void expect_polar(const Mesh& mesh, const PolarCoordinates& result, const std::function<Expected(int)>& expected,
+                  double tol_r, double tol_theta, bool require_all) {
+  const double size = mesh_size(mesh);
+  ASSERT_EQ(result.vertices.size(), result.distance.size());
+  ASSERT_EQ(result.vertices.size(), result.angle.size());
+  if (require_all) {
+    std::vector<int> want;
+    for (int v = 0; v < mesh.n_vertices(); ++v)
+      if (expected(v).check && mesh.vertex_corners_begin(v) != mesh.vertex_corners_end(v)) want.push_back(v);
+    for (int v : want)
+      EXPECT_TRUE(std::binary_search(result.vertices.begin(), result.vertices.end(), v)) << "vertex " << v << " unreached";
+  }
+  double worst_r = 0.0, worst_theta = 0.0;
+  int worst_r_v = -1, worst_theta_v = -1;
+  for (size_t k = 0; k < result.vertices.size(); ++k) {
+    const int v = result.vertices[k];
+    const Expected e = expected(v);
+    if (!e.check) continue;
+    const double dr = std::abs(result.distance[k] - e.r);
+    if (dr > worst_r) worst_r = dr, worst_r_v = v;
+    if (e.check_theta && e.r > 0.0) {
+      const double dt = std::abs(angle_diff(result.angle[k], e.theta));
+      if (dt > worst_theta) worst_theta = dt, worst_theta_v = v;
+    }
+  }
+  EXPECT_LE(worst_r, tol_r * size) << "worst distance error at vertex " << worst_r_v;
+  EXPECT_LE(worst_theta, tol_theta) << "worst angle error at vertex " << worst_theta_v;
+}
+
+void expect_invalid(const std::function<void()>& body, const std::string& needle) {
+  try {
+    body();
+    ADD_FAILURE() << "expected InvalidInput containing '" << needle << "'";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << "message: " << e.what();
+  }
+}
+
+}  // namespace dgpc::test
