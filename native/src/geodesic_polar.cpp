@@ -19,13 +19,6 @@ constexpr double kTwoPi = 2.0 * kPi;
 
 enum State : std::uint8_t { kUntouched = 0, kReached = 1, kFrozen = 2 };
 
-struct HeapGreater {
-  template <class E>
-  bool operator()(const E& a, const E& b) const {
-    return a.distance > b.distance;
-  }
-};
-
 // 4 * area of the triangle with side lengths x, y, z, by Kahan's stable Heron
 // formula; negative when the lengths violate the triangle inequality.
 double kahan_heron(double x, double y, double z) {
@@ -40,6 +33,13 @@ double kahan_heron(double x, double y, double z) {
   return product >= 0.0 ? std::sqrt(product) : -1.0;
 }
 
+// theta wrapped into [0, 2*pi), for arguments within one turn of that range.
+double wrap_near(double theta) {
+  if (theta < 0.0) theta += kTwoPi;
+  else if (theta >= kTwoPi) theta -= kTwoPi;
+  return theta < kTwoPi && theta >= 0.0 ? theta : 0.0;
+}
+
 }  // namespace
 
 GeodesicPolarSolver::GeodesicPolarSolver(const Mesh& mesh)
@@ -47,7 +47,9 @@ GeodesicPolarSolver::GeodesicPolarSolver(const Mesh& mesh)
       distance_(mesh.n_nodes(), kInfinity),
       angle_(mesh.n_nodes(), 0.0),
       state_(mesh.n_nodes(), kUntouched),
-      parent_(mesh.n_nodes()) {}
+      parent_(mesh.n_nodes()) {
+  heap_.resize(mesh.n_nodes());
+}
 
 void GeodesicPolarSolver::reset() {
   for (const int node : touched_) {
@@ -60,10 +62,7 @@ void GeodesicPolarSolver::reset() {
   popped_ = 0;
 }
 
-void GeodesicPolarSolver::push(int node) {
-  heap_.push_back({distance_[node], node});
-  std::push_heap(heap_.begin(), heap_.end(), HeapGreater{});
-}
+void GeodesicPolarSolver::push(int node) { heap_.push_or_decrease(node, distance_[node]); }
 
 void GeodesicPolarSolver::seed(int node, double r, double theta) {
   if (state_[node] == kFrozen) return;  // a vertex shared by two seeded faces: first wins (same r)
@@ -112,26 +111,30 @@ void GeodesicPolarSolver::relax_from_edge(int i, int j, int k, int sigma, double
     return;
   }
   const glm::dvec3& pk = mesh_.node_position(k);
+  const double from_k = uk + glm::length(pi - pk);
+  // Every candidate is at least the farther parent's distance minus its edge
+  // (triangle inequality about s'); vertices behind the front usually fail here.
+  const double current = distance_[i];
+  if (current <= std::max(uj - (from_j - uj), uk - (from_k - uk))) return;
+
+  // All 2D coordinates below are scaled by |e| = |v_k - v_j|, which saves the divisions.
   const glm::dvec3 e = pk - pj;
   const glm::dvec3 d = pi - pj;
   const double len2 = glm::dot(e, e);
-  const double len = std::sqrt(len2);
-  const double from_k = uk + glm::length(pi - pk);
-
   double candidate = std::min(from_j, from_k);
   bool euclidean = false;
-  double xs = 0.0, ys = 0.0, xi = 0.0, yi = 0.0;
-  if (len > 0.0) {
-    xi = glm::dot(d, e) / len;
-    yi = glm::length(glm::cross(d, e)) / len;
-    const double h = kahan_heron(uj, uk, len);
+  double xs = 0.0, ys = 0.0, xi = 0.0, yi = 0.0, cross_num = 0.0;
+  if (len2 > 0.0) {
+    xi = glm::dot(d, e);
+    yi = glm::length(glm::cross(d, e));
+    const double h = kahan_heron(uj, uk, std::sqrt(len2));
     if (h >= 0.0 && yi > 0.0) {
-      xs = ((uj - uk) * (uj + uk) + len2) / (2.0 * len);
-      ys = -h / (2.0 * len);
-      // Crossing of s'->i with the x axis is at (xs*yi - xi*ys) / (yi - ys).
-      const double cross_num = xs * yi - xi * ys;
-      if (cross_num > 0.0 && cross_num < len * (yi - ys)) {
-        candidate = std::hypot(xi - xs, yi - ys);
+      xs = 0.5 * ((uj - uk) * (uj + uk) + len2);
+      ys = -0.5 * h;
+      // s'->i crosses the open edge (j, k) iff 0 < crossing < |e|; in scaled terms:
+      cross_num = xs * yi - xi * ys;
+      if (cross_num > 0.0 && cross_num < len2 * (yi - ys)) {
+        candidate = std::sqrt((xi - xs) * (xi - xs) + (yi - ys) * (yi - ys)) / std::sqrt(len2);
         euclidean = true;
       }
     }
@@ -146,13 +149,15 @@ void GeodesicPolarSolver::relax_from_edge(int i, int j, int k, int sigma, double
   } else {
     // eq. 14: interpolate by the angle at s', along the arc whose direction the
     // geometry fixes (s' sees j -> k counter-clockwise iff (i, j, k) is clockwise).
-    const double phi_kj = std::atan2(-ys * len, xs * xs - xs * len + ys * ys);
-    const double phi_ij = std::atan2(xs * yi - xi * ys, -xs * (xi - xs) - ys * (yi - ys));
+    const double phi_kj = std::atan2(-ys * len2, xs * xs - xs * len2 + ys * ys);
+    const double phi_ij = std::atan2(cross_num, -xs * (xi - xs) - ys * (yi - ys));
     const double alpha = phi_kj > 0.0 ? std::clamp(phi_ij / phi_kj, 0.0, 1.0) : 0.0;
-    double delta = std::remainder(angle_[k] - angle_[j], kTwoPi);  // in [-pi, pi]
+    double delta = angle_[k] - angle_[j];  // both in [0, 2*pi): bring into [-pi, pi]
+    if (delta > kPi) delta -= kTwoPi;
+    else if (delta < -kPi) delta += kTwoPi;
     const double expected = -sigma;
     if (delta * expected < 0.0 && std::abs(delta) > 0.5 * kPi) delta += expected * kTwoPi;
-    theta = detail::wrap_angle(angle_[j] + alpha * delta);
+    theta = wrap_near(angle_[j] + alpha * delta);
   }
   accept(i, candidate, theta, max_distance, pa, pb);
 }
@@ -168,36 +173,29 @@ bool GeodesicPolarSolver::improves(int i, double candidate, double eps, int pa, 
   return parent_[i].a == pa && parent_[i].b == pb && candidate <= current;
 }
 
-// === Algorithm 1: label-correcting propagation, lazily deleted heap entries.
+// === Algorithm 1: label-correcting propagation over the flattened fan rings.
 void GeodesicPolarSolver::propagate(double max_distance, double eps, int frozen_source) {
-  const Mesh& m = mesh_;
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), HeapGreater{});
-    const HeapEntry top = heap_.back();
-    heap_.pop_back();
-    const int j = top.node;
-    if (top.distance != distance_[j]) continue;  // superseded by a later improvement
+    const int j = heap_.pop();
     ++popped_;
-    for (const int* it = m.node_corners_begin(j); it < m.node_corners_end(j); ++it) {
-      const int cj = *it;
-      const int f = m.corner_face(cj);
-      const int cn = m.next_corner(cj), cp = m.prev_corner(cj);
-      const int kn = m.corner_node(cn), kp = m.corner_node(cp);
-      // (i, j, next(j)) runs in the caller's face order; internal order may be reversed.
-      const int s_next = m.is_flipped(f) ? -1 : 1;
-      if (m.face_size(f) == 3) {
-        relax_from_edge(kn, j, kp, -s_next, eps, max_distance, frozen_source);
-        relax_from_edge(kp, j, kn, s_next, eps, max_distance, frozen_source);
-        continue;
+    const int* r = mesh_.node_ring_begin(j);
+    const int* const end = mesh_.node_ring_end(j);
+    while (r < end) {
+      const int m = *r++;  // the face's other nodes, counter-clockwise after j
+      const int next = r[0], prev = r[m - 1];
+      if (m == 2) {
+        // Triangle (j, next, prev): each other vertex from the edge at j opposite it.
+        relax_from_edge(next, j, prev, -1, eps, max_distance, frozen_source);
+        relax_from_edge(prev, j, next, +1, eps, max_distance, frozen_source);
+      } else {
+        // Polygon (Section 4.2): every other vertex i from the face edges at j
+        // on i's one-ring boundary, i.e. those that do not touch i.
+        for (int t = 0; t < m; ++t) {
+          if (t != 0) relax_from_edge(r[t], j, next, +1, eps, max_distance, frozen_source);
+          if (t != m - 1) relax_from_edge(r[t], j, prev, -1, eps, max_distance, frozen_source);
+        }
       }
-      // Polygon (Section 4.2): update every other vertex i of the face from the
-      // face edges at j that are on i's one-ring boundary, i.e. do not touch i.
-      for (int c = m.face_begin(f); c < m.face_end(f); ++c) {
-        if (c == cj) continue;
-        const int i = m.corner_node(c);
-        if (c != cn) relax_from_edge(i, j, kn, s_next, eps, max_distance, frozen_source);
-        if (c != cp) relax_from_edge(i, j, kp, -s_next, eps, max_distance, frozen_source);
-      }
+      r += m;
     }
   }
 }

@@ -9,16 +9,9 @@
 
 namespace dgpc {
 
-namespace {
-struct HeapGreater {
-  template <class E>
-  bool operator()(const E& a, const E& b) const {
-    return a.distance > b.distance;
-  }
-};
-}  // namespace
-
-GraphDistanceSolver::GraphDistanceSolver(const Mesh& mesh) : mesh_(mesh), distance_(mesh.n_nodes(), kInfinity) {}
+GraphDistanceSolver::GraphDistanceSolver(const Mesh& mesh) : mesh_(mesh), distance_(mesh.n_nodes(), kInfinity) {
+  heap_.resize(mesh.n_nodes());
+}
 
 GraphDistances GraphDistanceSolver::compute(int source_vertex, double max_distance) {
   if (source_vertex < 0 || source_vertex >= mesh_.n_vertices())
@@ -32,32 +25,23 @@ GraphDistances GraphDistanceSolver::compute(int source_vertex, double max_distan
   GraphDistances result;
   distance_[source_vertex] = 0.0;
   touched_.push_back(source_vertex);
-  heap_.push_back({0.0, source_vertex});
+  heap_.push_or_decrease(source_vertex, 0.0);
   const Mesh& m = mesh_;
-  // Edges of the fan: each corner contributes its two face edges at the node.
-  auto relax = [&](int i, double candidate) {
-    if (candidate < distance_[i]) {
-      if (distance_[i] == kInfinity) touched_.push_back(i);
-      distance_[i] = candidate;
-      if (candidate < max_distance) {
-        heap_.push_back({candidate, i});
-        std::push_heap(heap_.begin(), heap_.end(), HeapGreater{});
-      }
-    }
-  };
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), HeapGreater{});
-    const HeapEntry top = heap_.back();
-    heap_.pop_back();
-    const int j = top.node;
-    if (top.distance != distance_[j]) continue;
+    const int j = heap_.pop();
     ++result.popped;
+    const double uj = distance_[j];
     const glm::dvec3& pj = m.node_position(j);
-    for (const int* it = m.node_corners_begin(j); it < m.node_corners_end(j); ++it) {
-      const int kn = m.corner_node(m.next_corner(*it));
-      const int kp = m.corner_node(m.prev_corner(*it));
-      relax(kn, top.distance + glm::length(m.node_position(kn) - pj));
-      relax(kp, top.distance + glm::length(m.node_position(kp) - pj));
+    // A node's face edges: the first and last entries of each face's ring run.
+    for (const int* r = m.node_ring_begin(j); r < m.node_ring_end(j); r += *r + 1) {
+      for (const int i : {r[1], r[*r]}) {
+        const double candidate = uj + glm::length(m.node_position(i) - pj);
+        if (candidate < distance_[i]) {
+          if (distance_[i] == kInfinity) touched_.push_back(i);
+          distance_[i] = candidate;
+          if (candidate < max_distance) heap_.push_or_decrease(i, candidate);
+        }
+      }
     }
   }
 

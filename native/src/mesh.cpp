@@ -44,6 +44,7 @@ Mesh::Mesh(std::vector<glm::dvec3> positions, std::vector<int> face_offsets,
   match_edges(options);
   orient_pieces(options);
   build_fans(options);
+  build_rings();
 }
 
 glm::dvec3 Mesh::face_normal(int f) const {
@@ -305,6 +306,36 @@ void Mesh::build_fans(const MeshOptions& options) {
   for (size_t k = 0; k < fan_node.size(); ++k)
     std::copy(fan_corners.begin() + fan_offsets[k], fan_corners.begin() + fan_offsets[k + 1],
               node_corners_.begin() + node_corner_offsets_[fan_node[k]]);
+}
+
+}  // namespace dgpc
+
+namespace dgpc {
+
+// === Rings: each node's faces flattened for the propagation's inner loop,
+// so that it reads one contiguous run of node ids per popped node.
+void Mesh::build_rings() {
+  const int nn = n_nodes();
+  node_positions_.resize(nn);
+  for (int i = 0; i < nn; ++i) node_positions_[i] = positions_[node_vertex_[i]];
+  node_ring_offsets_.assign(static_cast<size_t>(nn) + 1, 0);
+  for (int i = 0; i < nn; ++i) {
+    int size = 0;
+    for (const int* it = node_corners_begin(i); it < node_corners_end(i); ++it) size += face_size(corner_face_[*it]);
+    node_ring_offsets_[i + 1] = node_ring_offsets_[i] + size;
+  }
+  node_ring_.resize(node_ring_offsets_[nn]);
+  int* out = node_ring_.data();
+  for (int i = 0; i < nn; ++i) {
+    for (const int* it = node_corners_begin(i); it < node_corners_end(i); ++it) {
+      const int c = *it;
+      const int f = corner_face_[c];
+      *out++ = face_size(f) - 1;
+      const bool flip = flipped_[f] != 0;
+      for (int w = flip ? prev_corner(c) : next_corner(c); w != c; w = flip ? prev_corner(w) : next_corner(w))
+        *out++ = corner_node_[w];
+    }
+  }
 }
 
 }  // namespace dgpc

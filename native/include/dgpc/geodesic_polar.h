@@ -7,6 +7,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "dgpc/detail/indexed_heap.h"
 #include "dgpc/mesh.h"
 #include "dgpc/sources.h"
 
@@ -68,11 +69,6 @@ class GeodesicPolarSolver {
   const Mesh& mesh() const { return mesh_; }
 
  private:
-  struct HeapEntry {
-    double distance;
-    int node;
-  };
-
   void reset();
   void seed(int node, double r, double theta);
   void push(int node);
@@ -90,7 +86,7 @@ class GeodesicPolarSolver {
   };
   std::vector<Parents> parent_;        // per node, valid while reached
   std::vector<int> touched_;
-  std::vector<HeapEntry> heap_;
+  detail::IndexedHeap heap_;
   std::int64_t popped_ = 0;
 };
 

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dgpc/detail/indexed_heap.h"
 #include "dgpc/geodesic_polar.h"
 #include "dgpc/mesh.h"
 
@@ -26,14 +27,10 @@ class GraphDistanceSolver {
   GraphDistances compute(int source_vertex, double max_distance = kInfinity);
 
  private:
-  struct HeapEntry {
-    double distance;
-    int node;
-  };
   const Mesh& mesh_;
   std::vector<double> distance_;
   std::vector<int> touched_;
-  std::vector<HeapEntry> heap_;
+  detail::IndexedHeap heap_;
 };
 
 }  // namespace dgpc

@@ -86,12 +86,17 @@ class Mesh {
   int n_nodes() const { return static_cast<int>(node_vertex_.size()); }
   int corner_node(int c) const { return corner_node_[c]; }
   int node_vertex(int node) const { return node_vertex_[node]; }
-  const glm::dvec3& node_position(int node) const { return positions_[node_vertex_[node]]; }
+  const glm::dvec3& node_position(int node) const { return node_positions_[node]; }
   /// The fan's corners, counter-clockwise in the internal orientation. An open
   /// fan starts at the corner whose clockwise side is a boundary.
   const int* node_corners_begin(int node) const { return node_corners_.data() + node_corner_offsets_[node]; }
   const int* node_corners_end(int node) const { return node_corners_.data() + node_corner_offsets_[node + 1]; }
   int node_degree(int node) const { return node_corner_offsets_[node + 1] - node_corner_offsets_[node]; }
+  /// The propagation's view of the fan: for each of its faces, the face size
+  /// minus one, then the face's other nodes in internal counter-clockwise
+  /// order starting after this node.
+  const int* node_ring_begin(int node) const { return node_ring_.data() + node_ring_offsets_[node]; }
+  const int* node_ring_end(int node) const { return node_ring_.data() + node_ring_offsets_[node + 1]; }
   /// True when the fan is open: a boundary vertex, or one next to a cut.
   bool node_is_boundary(int node) const { return node_boundary_[node] != 0; }
 
@@ -107,6 +112,7 @@ class Mesh {
   void match_edges(const MeshOptions& options);
   void orient_pieces(const MeshOptions& options);
   void build_fans(const MeshOptions& options);
+  void build_rings();
 
   std::vector<glm::dvec3> positions_;
   std::vector<int> face_offsets_;
@@ -123,6 +129,9 @@ class Mesh {
   std::vector<int> node_corner_offsets_;
   std::vector<int> node_corners_;
   std::vector<std::uint8_t> node_boundary_;
+  std::vector<glm::dvec3> node_positions_;
+  std::vector<int> node_ring_offsets_;
+  std::vector<int> node_ring_;
 
   MeshDefects defects_;
 };

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# The project's test command: installs what is missing, builds, runs every test.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+bash "$root/scripts/setup.sh"
+bash "$root/scripts/build.sh"
+ctest_bin=$(command -v /usr/bin/ctest || command -v ctest)
+cd "$root/build"
+"$ctest_bin" --output-on-failure -j2
