@@ -3,6 +3,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bash "$root/scripts/setup.sh"
+bash "$root/scripts/fetch_meshes.sh" > /dev/null
 bash "$root/scripts/build.sh"
 ctest_bin=$(command -v /usr/bin/ctest || command -v ctest)
 cd "$root/build"

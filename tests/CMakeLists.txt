@@ -6,7 +6,11 @@ add_executable(dgpc_tests
   native/mesh_test.cpp
   native/geodesic_polar_test.cpp
   native/mesh_io_test.cpp
+  native/real_mesh_test.cpp
 )
+# Real meshes fetched by scripts/fetch_meshes.sh; tests skip when they are absent.
+set(DGPC_MESH_DIR "${PROJECT_SOURCE_DIR}/.cache/meshes" CACHE PATH "Folder of real test meshes")
+target_compile_definitions(dgpc_tests PRIVATE DGPC_MESH_DIR="${DGPC_MESH_DIR}")
 target_link_libraries(dgpc_tests PRIVATE dgpc dgpc_io GTest::gtest GTest::gtest_main)
 target_compile_options(dgpc_tests PRIVATE -Wall -Wextra)
 include(GoogleTest)

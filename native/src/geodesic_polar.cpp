@@ -9,6 +9,7 @@
 
 #include "dgpc/errors.h"
 #include "local_map.h"
+#include "sparse_result.h"
 
 namespace dgpc {
 
@@ -22,8 +23,7 @@ enum State : std::uint8_t { kUntouched = 0, kReached = 1, kFrozen = 2 };
 // 4 * area of the triangle with side lengths x, y, z, by Kahan's stable Heron
 // formula; negative when the lengths violate the triangle inequality.
 double kahan_heron(double x, double y, double z) {
-  // Sort so that a >= b >= c.
-  double a = x, b = y, c = z;
+  double a = x, b = y, c = z;  // sort so that a >= b >= c
   if (a < b) std::swap(a, b);
   if (b < c) std::swap(b, c);
   if (a < b) std::swap(a, b);
@@ -42,135 +42,144 @@ double wrap_near(double theta) {
 
 }  // namespace
 
-GeodesicPolarSolver::GeodesicPolarSolver(const Mesh& mesh)
-    : mesh_(mesh),
-      distance_(mesh.n_nodes(), kInfinity),
-      angle_(mesh.n_nodes(), 0.0),
-      state_(mesh.n_nodes(), kUntouched),
-      parent_(mesh.n_nodes()) {
+// The triangle (i, j, k) of one edge update, laid out in 2D with j at the
+// origin and k on the +x axis, every coordinate scaled by |e| = |v_k - v_j|:
+// i sits at (x_i, y_i) / |e| with x_i = (v_i - v_j).(v_k - v_j) and
+// y_i = |(v_i - v_j) x (v_k - v_j)| >= 0.
+struct GeodesicPolarSolver::Geometry {
+  double l_ij, l_ik, l_jk;  // edge (or chord) lengths
+  double x_i, y_i;
+};
+
+GeodesicPolarSolver::GeodesicPolarSolver(const Mesh& mesh) : mesh_(mesh), nodes_(mesh.n_nodes()) {
   heap_.resize(mesh.n_nodes());
 }
 
 void GeodesicPolarSolver::reset() {
-  for (const int node : touched_) {
-    distance_[node] = kInfinity;
-    angle_[node] = 0.0;
-    state_[node] = kUntouched;
-  }
+  for (const int node : touched_) nodes_[node] = NodeState{};
   touched_.clear();
   heap_.clear();
   popped_ = 0;
 }
 
-void GeodesicPolarSolver::push(int node) { heap_.push_or_decrease(node, distance_[node]); }
-
 void GeodesicPolarSolver::seed(int node, double r, double theta) {
-  if (state_[node] == kFrozen) return;  // a vertex shared by two seeded faces: first wins (same r)
-  if (state_[node] == kUntouched) touched_.push_back(node);
-  state_[node] = kFrozen;
-  distance_[node] = r;
-  angle_[node] = theta;
+  NodeState& n = nodes_[node];
+  if (n.state == kFrozen) return;  // a vertex shared by two seeded faces: first wins (same r)
+  if (n.state == kUntouched) touched_.push_back(node);
+  n.state = kFrozen;
+  n.distance = r;
+  n.angle = theta;
 }
 
 void GeodesicPolarSolver::accept(int i, double r, double theta, double max_distance, int pa, int pb) {
-  if (state_[i] == kUntouched) {
+  NodeState& n = nodes_[i];
+  if (n.state == kUntouched) {
     touched_.push_back(i);
-    state_[i] = kReached;
+    n.state = kReached;
+    // Newly reached: it will be popped soon, so start loading its ring now.
+    const int* ring = mesh_.node_ring_begin(i);
+    __builtin_prefetch(ring);
+    __builtin_prefetch(ring + 16);
   }
   // Re-expand only on a real change of r; a same-parent refresh with equal r
   // just takes the refreshed theta.
-  const bool changed = r < distance_[i];
-  distance_[i] = r;
-  angle_[i] = theta;
-  parent_[i] = {pa, pb};
-  if (changed && r < max_distance) push(i);
+  const bool changed = r < n.distance;
+  n.distance = r;
+  n.angle = theta;
+  n.parent_a = pa;
+  n.parent_b = pb;
+  if (changed && r < max_distance) heap_.push_or_decrease(i, r);
 }
 
 // === The extended Euclidean update (paper eqs. 7-14) of node i from the edge
 // (j, k) of its one-ring boundary, where j was just popped.
 //
-// Worked in a 2D frame of the triangle (i, j, k): j at the origin, k on the
-// +x axis, i above it. The virtual source s' has distances U_j, U_k to j, k and
-// lies below the axis. The update is Euclidean when the segment s'->i crosses
-// the open edge (j, k) (the quadrilateral is convex); otherwise, or when s'
-// does not exist, it falls back to Dijkstra's update from j or k.
+// The virtual source s' has distances U_j, U_k to j, k and lies below the
+// axis. The update is Euclidean when the segment s'->i crosses the open edge
+// (j, k) (the quadrilateral is convex); otherwise, or when s' does not exist,
+// it falls back to Dijkstra's update from j or k.
+//
+// Acceptance follows Algorithm 1 (improve r by more than eps, relatively), with
+// one refinement. r is stationary along the optimal path, so a parent's
+// improvement far below eps still moves its children's theta to first order.
+// An update from the same parent(s) as the current value therefore replaces it
+// unless it is worse, so that theta stays a function of the parents' final values.
 //
 // `sigma` is +1 when (i, j, k) runs counter-clockwise in the face's internal
 // orientation, which fixes the direction of the arc from theta_j to theta_k.
-void GeodesicPolarSolver::relax_from_edge(int i, int j, int k, int sigma, double eps, double max_distance,
-                                          int frozen_source) {
-  if (state_[i] == kFrozen) return;
-  const glm::dvec3& pi = mesh_.node_position(i);
-  const glm::dvec3& pj = mesh_.node_position(j);
-  const double uj = distance_[j];
-  const double from_j = uj + glm::length(pi - pj);
-  const double uk = k == frozen_source ? kInfinity : distance_[k];
+void GeodesicPolarSolver::relax(int i, int j, int k, int sigma, const Geometry& g, double eps,
+                                double max_distance, int frozen_source) {
+  NodeState& ni = nodes_[i];
+  if (ni.state == kFrozen) return;
+  const NodeState& nj = nodes_[j];
+  const double current = ni.distance;
+  const double uj = nj.distance;
+  const double from_j = uj + g.l_ij;
+  const double uk = k == frozen_source ? kInfinity : nodes_[k].distance;
+  auto same_parents = [&](int pa, int pb) { return ni.parent_a == pa && ni.parent_b == pb; };
 
   if (!(uk < kInfinity)) {
-    if (improves(i, from_j, eps, j, -1)) accept(i, from_j, angle_[j], max_distance, j, -1);
+    if (current > from_j * (1.0 + eps) || (from_j <= current && same_parents(j, -1)))
+      accept(i, from_j, nj.angle, max_distance, j, -1);
     return;
   }
-  const glm::dvec3& pk = mesh_.node_position(k);
-  const double from_k = uk + glm::length(pi - pk);
-  // Every candidate is at least the farther parent's distance minus its edge
-  // (triangle inequality about s'); vertices behind the front usually fail here.
-  const double current = distance_[i];
-  if (current <= std::max(uj - (from_j - uj), uk - (from_k - uk))) return;
+  const NodeState& nk = nodes_[k];
+  const double from_k = uk + g.l_ik;
+  // Every candidate is at least either parent's distance minus its edge
+  // (triangle inequality about s'); most vertices behind the front stop here.
+  if (current <= std::max(uj - g.l_ij, uk - g.l_ik)) return;
 
-  // All 2D coordinates below are scaled by |e| = |v_k - v_j|, which saves the divisions.
-  const glm::dvec3 e = pk - pj;
-  const glm::dvec3 d = pi - pj;
-  const double len2 = glm::dot(e, e);
-  double candidate = std::min(from_j, from_k);
+  const double len2 = g.l_jk * g.l_jk;
   bool euclidean = false;
-  double xs = 0.0, ys = 0.0, xi = 0.0, yi = 0.0, cross_num = 0.0;
-  if (len2 > 0.0) {
-    xi = glm::dot(d, e);
-    yi = glm::length(glm::cross(d, e));
-    const double h = kahan_heron(uj, uk, std::sqrt(len2));
-    if (h >= 0.0 && yi > 0.0) {
+  double xs = 0.0, ys = 0.0, cross_num = 0.0, dist2_scaled = 0.0;
+  if (len2 > 0.0 && g.y_i > 0.0) {
+    const double h = kahan_heron(uj, uk, g.l_jk);
+    if (h >= 0.0) {
       xs = 0.5 * ((uj - uk) * (uj + uk) + len2);
       ys = -0.5 * h;
       // s'->i crosses the open edge (j, k) iff 0 < crossing < |e|; in scaled terms:
-      cross_num = xs * yi - xi * ys;
-      if (cross_num > 0.0 && cross_num < len2 * (yi - ys)) {
-        candidate = std::sqrt((xi - xs) * (xi - xs) + (yi - ys) * (yi - ys)) / std::sqrt(len2);
+      cross_num = xs * g.y_i - g.x_i * ys;
+      if (cross_num > 0.0 && cross_num < len2 * (g.y_i - ys)) {
         euclidean = true;
+        dist2_scaled = (g.x_i - xs) * (g.x_i - xs) + (g.y_i - ys) * (g.y_i - ys);  // = (r * |e|)^2
       }
     }
   }
-  const int pa = euclidean ? std::min(j, k) : (from_j <= from_k ? j : k);
-  const int pb = euclidean ? std::max(j, k) : -1;
-  if (!improves(i, candidate, eps, pa, pb)) return;
+
+  double candidate;
+  int pa, pb;
+  if (euclidean) {
+    // Compare squares first; the square root is only paid for accepted updates.
+    const double scaled_current = current * g.l_jk;
+    const bool better = !(current < kInfinity) || scaled_current * scaled_current > dist2_scaled * (1.0 + eps) * (1.0 + eps);
+    pa = std::min(j, k);
+    pb = std::max(j, k);
+    if (!better && !(dist2_scaled <= scaled_current * scaled_current && same_parents(pa, pb))) return;
+    candidate = std::sqrt(dist2_scaled) / g.l_jk;
+  } else {
+    candidate = std::min(from_j, from_k);
+    pa = from_j <= from_k ? j : k;
+    pb = -1;
+    if (!(current > candidate * (1.0 + eps)) && !(candidate <= current && same_parents(pa, -1))) return;
+  }
 
   double theta;
   if (!euclidean) {
-    theta = from_j <= from_k ? angle_[j] : angle_[k];
+    theta = from_j <= from_k ? nj.angle : nk.angle;
   } else {
     // eq. 14: interpolate by the angle at s', along the arc whose direction the
     // geometry fixes (s' sees j -> k counter-clockwise iff (i, j, k) is clockwise).
     const double phi_kj = std::atan2(-ys * len2, xs * xs - xs * len2 + ys * ys);
-    const double phi_ij = std::atan2(cross_num, -xs * (xi - xs) - ys * (yi - ys));
+    const double phi_ij = std::atan2(cross_num, -xs * (g.x_i - xs) - ys * (g.y_i - ys));
     const double alpha = phi_kj > 0.0 ? std::clamp(phi_ij / phi_kj, 0.0, 1.0) : 0.0;
-    double delta = angle_[k] - angle_[j];  // both in [0, 2*pi): bring into [-pi, pi]
+    double delta = nk.angle - nj.angle;  // both in [0, 2*pi): bring into [-pi, pi]
     if (delta > kPi) delta -= kTwoPi;
     else if (delta < -kPi) delta += kTwoPi;
     const double expected = -sigma;
     if (delta * expected < 0.0 && std::abs(delta) > 0.5 * kPi) delta += expected * kTwoPi;
-    theta = wrap_near(angle_[j] + alpha * delta);
+    theta = wrap_near(nj.angle + alpha * delta);
   }
   accept(i, candidate, theta, max_distance, pa, pb);
-}
-
-// Algorithm 1's test, plus one refinement. r is stationary along the optimal
-// path, so a parent's improvement far below eps still moves its children's
-// theta to first order. An update from the same parent(s) as the current value
-// therefore always replaces it unless it is worse, so that theta stays a
-// function of the parents' final values.
-bool GeodesicPolarSolver::improves(int i, double candidate, double eps, int pa, int pb) const {
-  const double current = distance_[i];
-  if (current > candidate * (1.0 + eps)) return true;
-  return parent_[i].a == pa && parent_[i].b == pb && candidate <= current;
 }
 
 // === Algorithm 1: label-correcting propagation over the flattened fan rings.
@@ -180,22 +189,58 @@ void GeodesicPolarSolver::propagate(double max_distance, double eps, int frozen_
     ++popped_;
     const int* r = mesh_.node_ring_begin(j);
     const int* const end = mesh_.node_ring_end(j);
+    // The loop is bound by memory latency on large meshes: issue every load of
+    // this ring's faces and nodes at once, then compute.
+    for (const int* q = r; q < end; q += 2 + Mesh::ring_count(*q)) {
+      if (*q < 0) __builtin_prefetch(&mesh_.triangle_geometry(q[1]));
+      for (int t = 0; t < Mesh::ring_count(*q); ++t) __builtin_prefetch(&nodes_[q[2 + t]]);
+    }
+    // Updating j's own parents from j is circular: where the values are
+    // consistent the update reproduces (or mirrors away) the parent's value, so
+    // it cannot improve it. Skipping these saves about a third of the work.
+    const int pa = nodes_[j].parent_a, pb = nodes_[j].parent_b;
     while (r < end) {
-      const int m = *r++;  // the face's other nodes, counter-clockwise after j
-      const int next = r[0], prev = r[m - 1];
-      if (m == 2) {
-        // Triangle (j, next, prev): each other vertex from the edge at j opposite it.
-        relax_from_edge(next, j, prev, -1, eps, max_distance, frozen_source);
-        relax_from_edge(prev, j, next, +1, eps, max_distance, frozen_source);
-      } else {
-        // Polygon (Section 4.2): every other vertex i from the face edges at j
-        // on i's one-ring boundary, i.e. those that do not touch i.
-        for (int t = 0; t < m; ++t) {
-          if (t != 0) relax_from_edge(r[t], j, next, +1, eps, max_distance, frozen_source);
-          if (t != m - 1) relax_from_edge(r[t], j, prev, -1, eps, max_distance, frozen_source);
+      const int header = r[0];
+      const int face = r[1];
+      const int* others = r + 2;
+      const int m = Mesh::ring_count(header);
+      r += 2 + m;
+      const int next = others[0], prev = others[m - 1];
+      if (header < 0) {
+        // Triangle (j, next, prev): lengths from the precomputed record; each
+        // other vertex is updated from the edge at j opposite it.
+        const int code = -header - 1;
+        const int lj = code % 3;
+        const int ln = code >= 3 ? (lj + 2) % 3 : (lj + 1) % 3;
+        const int lp = 3 - lj - ln;
+        const Mesh::TriangleGeometry& t = mesh_.triangle_geometry(face);
+        const double a = t.opposite[lp];  // |j - next|
+        const double b = t.opposite[ln];  // |j - prev|
+        const double c = t.opposite[lj];  // |next - prev|
+        const double x = 0.5 * (a * a + b * b - c * c);  // (next - j).(prev - j), by the law of cosines
+        if (next != pa && next != pb)
+          relax(next, j, prev, -1, Geometry{a, c, b, x, t.area2}, eps, max_distance, frozen_source);
+        if (prev != pa && prev != pb)
+          relax(prev, j, next, +1, Geometry{b, c, a, x, t.area2}, eps, max_distance, frozen_source);
+        continue;
+      }
+      // Polygon (Section 4.2): every other vertex i from the face edges at j
+      // on i's one-ring boundary, i.e. those that do not touch i. Distances
+      // across the face are chords.
+      const glm::dvec3& pj = mesh_.node_position(j);
+      for (int t = 0; t < m; ++t) {
+        const int i = others[t];
+        if (i == pa || i == pb) continue;
+        const glm::dvec3 d = mesh_.node_position(i) - pj;
+        const double l_ij = glm::length(d);
+        for (const int side : {+1, -1}) {
+          const int k = side > 0 ? next : prev;
+          if (k == i) continue;
+          const glm::dvec3 e = mesh_.node_position(k) - pj;
+          const Geometry g{l_ij, glm::length(d - e), glm::length(e), glm::dot(d, e), glm::length(glm::cross(d, e))};
+          relax(i, j, k, side, g, eps, max_distance, frozen_source);
         }
       }
-      r += m;
     }
   }
 }
@@ -214,36 +259,32 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
   }
 
   reset();
-  detail::LocalMap map = detail::build_local_map(mesh_, source, options);
+  const detail::LocalMap map = detail::build_local_map(mesh_, source, options);
   for (const detail::Seed& s : map.seeds) seed(s.node, s.r, s.theta);
   for (const int node : touched_)
-    if (node != map.frozen_source && distance_[node] < options.max_distance) push(node);
+    if (node != map.frozen_source && nodes_[node].distance < options.max_distance)
+      heap_.push_or_decrease(node, nodes_[node].distance);
   propagate(options.max_distance, options.eps, map.frozen_source);
 
   // === Sparse result per vertex. A split vertex reports its nearest fan.
   PolarCoordinates result;
   result.frame = map.frame;
   result.resolved_source = map.resolved;
-  std::vector<std::pair<int, int>> order;  // (vertex, node)
-  order.reserve(touched_.size());
-  for (const int node : touched_) order.emplace_back(mesh_.node_vertex(node), node);
-  std::sort(order.begin(), order.end(), [&](const auto& a, const auto& b) {
-    return a.first < b.first || (a.first == b.first && distance_[a.second] < distance_[b.second]);
-  });
-  result.vertices.reserve(order.size());
-  result.distance.reserve(order.size());
-  result.angle.reserve(order.size());
+  const auto order =
+      detail::nearest_node_per_vertex(mesh_, touched_, mark_, [&](int node) { return nodes_[node].distance; });
+  result.vertices.resize(order.size());
+  result.distance.resize(order.size());
+  result.angle.resize(order.size());
   for (size_t k = 0; k < order.size(); ++k) {
-    if (k > 0 && order[k].first == order[k - 1].first) continue;
-    const int node = order[k].second;
-    const double r = distance_[node];
-    double theta = map.mirror ? detail::wrap_angle(-angle_[node]) : angle_[node];
+    const auto [vertex, node] = order[k];
+    const double r = nodes_[node].distance;
+    double theta = map.mirror ? detail::wrap_angle(-nodes_[node].angle) : nodes_[node].angle;
     if (node == map.frozen_source) theta = 0.0;
     if (!std::isfinite(r) || !std::isfinite(theta))
-      throw std::logic_error("dgpc internal error: non-finite result at vertex " + std::to_string(order[k].first));
-    result.vertices.push_back(order[k].first);
-    result.distance.push_back(r);
-    result.angle.push_back(theta);
+      throw std::logic_error("dgpc internal error: non-finite result at vertex " + std::to_string(vertex));
+    result.vertices[k] = vertex;
+    result.distance[k] = r;
+    result.angle[k] = theta;
   }
   result.stats.popped = popped_;
   result.stats.reached = static_cast<std::int64_t>(result.vertices.size());

@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "dgpc/errors.h"
+#include "sparse_result.h"
 
 namespace dgpc {
 
@@ -32,9 +33,9 @@ GraphDistances GraphDistanceSolver::compute(int source_vertex, double max_distan
     ++result.popped;
     const double uj = distance_[j];
     const glm::dvec3& pj = m.node_position(j);
-    // A node's face edges: the first and last entries of each face's ring run.
-    for (const int* r = m.node_ring_begin(j); r < m.node_ring_end(j); r += *r + 1) {
-      for (const int i : {r[1], r[*r]}) {
+    // A node's face edges: the first and last of the other nodes in each ring run.
+    for (const int* r = m.node_ring_begin(j); r < m.node_ring_end(j); r += 2 + Mesh::ring_count(*r)) {
+      for (const int i : {r[2], r[1 + Mesh::ring_count(*r)]}) {
         const double candidate = uj + glm::length(m.node_position(i) - pj);
         if (candidate < distance_[i]) {
           if (distance_[i] == kInfinity) touched_.push_back(i);
@@ -45,14 +46,12 @@ GraphDistances GraphDistanceSolver::compute(int source_vertex, double max_distan
     }
   }
 
-  std::vector<std::pair<int, double>> order;
-  order.reserve(touched_.size());
-  for (const int node : touched_) order.emplace_back(m.node_vertex(node), distance_[node]);
-  std::sort(order.begin(), order.end());
-  for (size_t k = 0; k < order.size(); ++k) {
-    if (k > 0 && order[k].first == order[k - 1].first) continue;  // split vertex: nearest fan
-    result.vertices.push_back(order[k].first);
-    result.distance.push_back(order[k].second);
+  const auto order = detail::nearest_node_per_vertex(m, touched_, mark_, [&](int node) { return distance_[node]; });
+  result.vertices.reserve(order.size());
+  result.distance.reserve(order.size());
+  for (const auto& [vertex, node] : order) {
+    result.vertices.push_back(vertex);
+    result.distance.push_back(distance_[node]);
   }
   return result;
 }

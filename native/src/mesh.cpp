@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include <glm/geometric.hpp>
+
 #include "dgpc/errors.h"
 
 namespace dgpc {
@@ -313,15 +315,32 @@ void Mesh::build_fans(const MeshOptions& options) {
 namespace dgpc {
 
 // === Rings: each node's faces flattened for the propagation's inner loop,
-// so that it reads one contiguous run of node ids per popped node.
+// so that it reads one contiguous run of node ids per popped node. Triangles
+// also get their edge lengths and area once, so that the propagation reads
+// no positions and takes no square roots for them.
 void Mesh::build_rings() {
   const int nn = n_nodes();
   node_positions_.resize(nn);
   for (int i = 0; i < nn; ++i) node_positions_[i] = positions_[node_vertex_[i]];
+
+  triangle_geometry_.assign(n_faces(), TriangleGeometry{{0.0, 0.0, 0.0}, 0.0});
+  for (int f = 0; f < n_faces(); ++f) {
+    if (face_size(f) != 3) continue;
+    const int b = face_offsets_[f];
+    const glm::dvec3& p0 = positions_[face_vertices_[b]];
+    const glm::dvec3& p1 = positions_[face_vertices_[b + 1]];
+    const glm::dvec3& p2 = positions_[face_vertices_[b + 2]];
+    TriangleGeometry& g = triangle_geometry_[f];
+    g.opposite[0] = glm::length(p2 - p1);
+    g.opposite[1] = glm::length(p0 - p2);
+    g.opposite[2] = glm::length(p1 - p0);
+    g.area2 = glm::length(glm::cross(p1 - p0, p2 - p0));
+  }
+
   node_ring_offsets_.assign(static_cast<size_t>(nn) + 1, 0);
   for (int i = 0; i < nn; ++i) {
     int size = 0;
-    for (const int* it = node_corners_begin(i); it < node_corners_end(i); ++it) size += face_size(corner_face_[*it]);
+    for (const int* it = node_corners_begin(i); it < node_corners_end(i); ++it) size += 1 + face_size(corner_face_[*it]);
     node_ring_offsets_[i + 1] = node_ring_offsets_[i] + size;
   }
   node_ring_.resize(node_ring_offsets_[nn]);
@@ -330,8 +349,9 @@ void Mesh::build_rings() {
     for (const int* it = node_corners_begin(i); it < node_corners_end(i); ++it) {
       const int c = *it;
       const int f = corner_face_[c];
-      *out++ = face_size(f) - 1;
       const bool flip = flipped_[f] != 0;
+      *out++ = face_size(f) == 3 ? -(1 + (c - face_offsets_[f]) + 3 * flip) : face_size(f) - 1;
+      *out++ = f;
       for (int w = flip ? prev_corner(c) : next_corner(c); w != c; w = flip ? prev_corner(w) : next_corner(w))
         *out++ = corner_node_[w];
     }

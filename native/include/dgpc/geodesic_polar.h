@@ -69,23 +69,26 @@ class GeodesicPolarSolver {
   const Mesh& mesh() const { return mesh_; }
 
  private:
+  // Everything the inner loop reads about a node, in one 32-byte record.
+  struct NodeState {
+    double distance = kInfinity;
+    double angle = 0.0;
+    int parent_a = -1;          // node(s) the current value came from; parent_b = -1 for Dijkstra
+    int parent_b = -1;
+    std::uint8_t state = 0;     // 0 untouched, 1 reached, 2 seeded (frozen)
+  };
+  struct Geometry;              // one edge update's lengths and scaled coordinates
+
   void reset();
   void seed(int node, double r, double theta);
-  void push(int node);
   void propagate(double max_distance, double eps, int frozen_source);
-  void relax_from_edge(int i, int j, int k, int sigma, double eps, double max_distance, int frozen_source);
-  bool improves(int i, double candidate, double eps, int pa, int pb) const;
+  void relax(int i, int j, int k, int sigma, const Geometry& g, double eps, double max_distance, int frozen_source);
   void accept(int i, double r, double theta, double max_distance, int pa, int pb);
 
   const Mesh& mesh_;
-  std::vector<double> distance_;       // per node; +inf when untouched
-  std::vector<double> angle_;          // per node
-  std::vector<std::uint8_t> state_;    // per node: 0 untouched, 1 reached, 2 seeded (frozen)
-  struct Parents {
-    int a = -1, b = -1;                // the node(s) the current value came from; b = -1 for Dijkstra
-  };
-  std::vector<Parents> parent_;        // per node, valid while reached
+  std::vector<NodeState> nodes_;
   std::vector<int> touched_;
+  std::vector<char> mark_;
   detail::IndexedHeap heap_;
   std::int64_t popped_ = 0;
 };

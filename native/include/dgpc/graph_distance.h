@@ -30,6 +30,7 @@ class GraphDistanceSolver {
   const Mesh& mesh_;
   std::vector<double> distance_;
   std::vector<int> touched_;
+  std::vector<char> mark_;
   detail::IndexedHeap heap_;
 };
 

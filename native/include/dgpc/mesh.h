@@ -92,11 +92,22 @@ class Mesh {
   const int* node_corners_begin(int node) const { return node_corners_.data() + node_corner_offsets_[node]; }
   const int* node_corners_end(int node) const { return node_corners_.data() + node_corner_offsets_[node + 1]; }
   int node_degree(int node) const { return node_corner_offsets_[node + 1] - node_corner_offsets_[node]; }
-  /// The propagation's view of the fan: for each of its faces, the face size
-  /// minus one, then the face's other nodes in internal counter-clockwise
-  /// order starting after this node.
+  /// The propagation's view of the fan, one run per face:
+  /// [header, face, other nodes of the face in internal counter-clockwise order
+  /// starting after this node]. header >= 3 for a polygon: the count of other
+  /// nodes. header < 0 for a triangle (two other nodes): -(1 + l + 3 * flipped)
+  /// with l this node's corner index (0..2) in the caller's order.
   const int* node_ring_begin(int node) const { return node_ring_.data() + node_ring_offsets_[node]; }
   const int* node_ring_end(int node) const { return node_ring_.data() + node_ring_offsets_[node + 1]; }
+  static int ring_count(int header) { return header < 0 ? 2 : header; }
+
+  /// Edge lengths of triangle f opposite its corners (caller's order) and twice
+  /// its area, computed once. Undefined for faces of other sizes.
+  struct TriangleGeometry {
+    double opposite[3];
+    double area2;
+  };
+  const TriangleGeometry& triangle_geometry(int f) const { return triangle_geometry_[f]; }
   /// True when the fan is open: a boundary vertex, or one next to a cut.
   bool node_is_boundary(int node) const { return node_boundary_[node] != 0; }
 
@@ -132,6 +143,7 @@ class Mesh {
   std::vector<glm::dvec3> node_positions_;
   std::vector<int> node_ring_offsets_;
   std::vector<int> node_ring_;
+  std::vector<TriangleGeometry> triangle_geometry_;
 
   MeshDefects defects_;
 };
