@@ -72,18 +72,19 @@ Mesh sphere(int rings, int segments) {
   return Mesh(std::move(positions), std::move(offsets), std::move(corners));
 }
 
-double median_ms(int repeat, const std::function<void()>& body) {
-  body();  // warm-up: page in scratch memory and caches
-  std::vector<double> ms;
-  for (int k = 0; k < repeat; ++k) {
-    const auto t0 = std::chrono::steady_clock::now();
-    body();
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
-  return ms[ms.size() / 2];
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
 }
 
+double time_ms(const std::function<void()>& body) {
+  const auto t0 = std::chrono::steady_clock::now();
+  body();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// DGPC and Dijkstra alternate, so that machine drift hits both alike and
+// their ratio stays meaningful; each gets a warm-up run first.
 void run(const std::string& name, const Mesh& mesh, int source, double radius, int repeat) {
   dgpc::GeodesicPolarSolver solver(mesh);
   dgpc::GraphDistanceSolver graph(mesh);
@@ -91,14 +92,21 @@ void run(const std::string& name, const Mesh& mesh, int source, double radius, i
   options.max_distance = radius;
   dgpc::PolarCoordinates polar;
   dgpc::GraphDistances plain;
-  const double t_dgpc = median_ms(repeat, [&] { polar = solver.compute(dgpc::Source::at_vertex(source), options); });
-  const double t_plain = median_ms(repeat, [&] { plain = graph.compute(source, radius); });
+  auto run_dgpc = [&] { polar = solver.compute(dgpc::Source::at_vertex(source), options); };
+  auto run_plain = [&] { plain = graph.compute(source, radius); };
+  run_dgpc();
+  run_plain();
+  std::vector<double> t_dgpc, t_plain;
+  for (int k = 0; k < repeat; ++k) {
+    t_dgpc.push_back(time_ms(run_dgpc));
+    t_plain.push_back(time_ms(run_plain));
+  }
+  const double a = median(t_dgpc), b = median(t_plain);
   const std::string r = std::isinf(radius) ? "inf" : std::to_string(radius);
   std::printf("dgpc,%s,%d,%s,%zu,%.3f,%.0f,%.4f\n", name.c_str(), mesh.n_vertices(), r.c_str(), polar.vertices.size(),
-              t_dgpc, polar.vertices.size() / t_dgpc, polar.stats.step_ratio);
+              a, polar.vertices.size() / a, polar.stats.step_ratio);
   std::printf("dijkstra,%s,%d,%s,%zu,%.3f,%.0f,%.4f\n", name.c_str(), mesh.n_vertices(), r.c_str(),
-              plain.vertices.size(), t_plain, plain.vertices.size() / t_plain,
-              static_cast<double>(plain.popped) / plain.vertices.size());
+              plain.vertices.size(), b, plain.vertices.size() / b, static_cast<double>(plain.popped) / plain.vertices.size());
   std::fflush(stdout);
 }
 

@@ -10,7 +10,8 @@ target_include_directories(dgpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(dgpc PUBLIC cxx_std_17)
 target_link_libraries(dgpc PUBLIC glm::glm)
 set_target_properties(dgpc PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(dgpc PRIVATE -Wall -Wextra -Wpedantic)
+# No errno from sqrt: lets the compiler emit a bare sqrtsd in the inner loop.
+target_compile_options(dgpc PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 
 # Mesh file reading stays out of the core library: only the CLI, tests and
 # benchmarks read files.

@@ -76,10 +76,9 @@ void GeodesicPolarSolver::accept(int i, double r, double theta, double max_dista
   if (n.state == kUntouched) {
     touched_.push_back(i);
     n.state = kReached;
-    // Newly reached: it will be popped soon, so start loading its ring now.
-    const int* ring = mesh_.node_ring_begin(i);
-    __builtin_prefetch(ring);
-    __builtin_prefetch(ring + 16);
+    // Newly reached: it will be popped soon, so start loading its triangles now.
+    const char* ring = reinterpret_cast<const char*>(mesh_.node_triangles_begin(i));
+    for (int line = 0; line < 4; ++line) __builtin_prefetch(ring + 64 * line);
   }
   // Re-expand only on a real change of r; a same-parent refresh with equal r
   // just takes the refreshed theta.
@@ -182,54 +181,40 @@ void GeodesicPolarSolver::relax(int i, int j, int k, int sigma, const Geometry& 
   accept(i, candidate, theta, max_distance, pa, pb);
 }
 
-// === Algorithm 1: label-correcting propagation over the flattened fan rings.
+// === Algorithm 1: label-correcting propagation over the fan records.
 void GeodesicPolarSolver::propagate(double max_distance, double eps, int frozen_source) {
   while (!heap_.empty()) {
     const int j = heap_.pop();
     ++popped_;
-    const int* r = mesh_.node_ring_begin(j);
-    const int* const end = mesh_.node_ring_end(j);
-    // The loop is bound by memory latency on large meshes: issue every load of
-    // this ring's faces and nodes at once, then compute.
-    for (const int* q = r; q < end; q += 2 + Mesh::ring_count(*q)) {
-      if (*q < 0) __builtin_prefetch(&mesh_.triangle_geometry(q[1]));
-      for (int t = 0; t < Mesh::ring_count(*q); ++t) __builtin_prefetch(&nodes_[q[2 + t]]);
-    }
+    const Mesh::FanTriangle* tb = mesh_.node_triangles_begin(j);
+    const Mesh::FanTriangle* te = mesh_.node_triangles_end(j);
+    // Bound by memory latency on large meshes: issue the node loads at once.
+    for (const Mesh::FanTriangle* t = tb; t < te; ++t) __builtin_prefetch(&nodes_[t->next]);
     // Updating j's own parents from j is circular: where the values are
     // consistent the update reproduces (or mirrors away) the parent's value, so
     // it cannot improve it. Skipping these saves about a third of the work.
     const int pa = nodes_[j].parent_a, pb = nodes_[j].parent_b;
-    while (r < end) {
-      const int header = r[0];
-      const int face = r[1];
-      const int* others = r + 2;
-      const int m = Mesh::ring_count(header);
-      r += 2 + m;
+    for (const Mesh::FanTriangle* t = tb; t < te; ++t) {
+      // Triangle (j, next, prev): each other vertex from the edge at j opposite it.
+      const double x = 0.5 * (t->to_next * t->to_next + t->to_prev * t->to_prev - t->next_prev * t->next_prev);
+      if (t->next != pa && t->next != pb)
+        relax(t->next, j, t->prev, -1, Geometry{t->to_next, t->next_prev, t->to_prev, x, t->area2}, eps,
+              max_distance, frozen_source);
+      if (t->prev != pa && t->prev != pb)
+        relax(t->prev, j, t->next, +1, Geometry{t->to_prev, t->next_prev, t->to_next, x, t->area2}, eps,
+              max_distance, frozen_source);
+    }
+    // Polygons (Section 4.2): every other vertex i from the face edges at j on
+    // i's one-ring boundary, i.e. those that do not touch i. Lengths across the
+    // face are chords.
+    const int* const pe = mesh_.node_polygons_end(j);
+    const glm::dvec3& pj = mesh_.node_position(j);
+    for (const int* r = mesh_.node_polygons_begin(j); r < pe; r += 1 + *r) {
+      const int m = *r;
+      const int* others = r + 1;
       const int next = others[0], prev = others[m - 1];
-      if (header < 0) {
-        // Triangle (j, next, prev): lengths from the precomputed record; each
-        // other vertex is updated from the edge at j opposite it.
-        const int code = -header - 1;
-        const int lj = code % 3;
-        const int ln = code >= 3 ? (lj + 2) % 3 : (lj + 1) % 3;
-        const int lp = 3 - lj - ln;
-        const Mesh::TriangleGeometry& t = mesh_.triangle_geometry(face);
-        const double a = t.opposite[lp];  // |j - next|
-        const double b = t.opposite[ln];  // |j - prev|
-        const double c = t.opposite[lj];  // |next - prev|
-        const double x = 0.5 * (a * a + b * b - c * c);  // (next - j).(prev - j), by the law of cosines
-        if (next != pa && next != pb)
-          relax(next, j, prev, -1, Geometry{a, c, b, x, t.area2}, eps, max_distance, frozen_source);
-        if (prev != pa && prev != pb)
-          relax(prev, j, next, +1, Geometry{b, c, a, x, t.area2}, eps, max_distance, frozen_source);
-        continue;
-      }
-      // Polygon (Section 4.2): every other vertex i from the face edges at j
-      // on i's one-ring boundary, i.e. those that do not touch i. Distances
-      // across the face are chords.
-      const glm::dvec3& pj = mesh_.node_position(j);
-      for (int t = 0; t < m; ++t) {
-        const int i = others[t];
+      for (int q = 0; q < m; ++q) {
+        const int i = others[q];
         if (i == pa || i == pb) continue;
         const glm::dvec3 d = mesh_.node_position(i) - pj;
         const double l_ij = glm::length(d);

@@ -33,17 +33,20 @@ GraphDistances GraphDistanceSolver::compute(int source_vertex, double max_distan
     ++result.popped;
     const double uj = distance_[j];
     const glm::dvec3& pj = m.node_position(j);
-    // A node's face edges: the first and last of the other nodes in each ring run.
-    for (const int* r = m.node_ring_begin(j); r < m.node_ring_end(j); r += 2 + Mesh::ring_count(*r)) {
-      for (const int i : {r[2], r[1 + Mesh::ring_count(*r)]}) {
-        const double candidate = uj + glm::length(m.node_position(i) - pj);
-        if (candidate < distance_[i]) {
-          if (distance_[i] == kInfinity) touched_.push_back(i);
-          distance_[i] = candidate;
-          if (candidate < max_distance) heap_.push_or_decrease(i, candidate);
-        }
+    auto relax = [&](int i, double candidate) {
+      if (candidate < distance_[i]) {
+        if (distance_[i] == kInfinity) touched_.push_back(i);
+        distance_[i] = candidate;
+        if (candidate < max_distance) heap_.push_or_decrease(i, candidate);
       }
+    };
+    for (const Mesh::FanTriangle* t = m.node_triangles_begin(j); t < m.node_triangles_end(j); ++t) {
+      relax(t->next, uj + t->to_next);
+      relax(t->prev, uj + t->to_prev);
     }
+    // Polygons: their two face edges at j.
+    for (const int* r = m.node_polygons_begin(j); r < m.node_polygons_end(j); r += 1 + *r)
+      for (const int i : {r[1], r[*r]}) relax(i, uj + glm::length(m.node_position(i) - pj));
   }
 
   const auto order = detail::nearest_node_per_vertex(m, touched_, mark_, [&](int node) { return distance_[node]; });

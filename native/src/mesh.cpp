@@ -314,46 +314,48 @@ void Mesh::build_fans(const MeshOptions& options) {
 
 namespace dgpc {
 
-// === Rings: each node's faces flattened for the propagation's inner loop,
-// so that it reads one contiguous run of node ids per popped node. Triangles
-// also get their edge lengths and area once, so that the propagation reads
-// no positions and takes no square roots for them.
+// === Rings: each node's faces laid out for the propagation's inner loop. On
+// large meshes that loop is bound by memory latency, so a popped node's
+// triangles, with their lengths and area, are one contiguous record run: no
+// positions, face records or square roots are read for them.
 void Mesh::build_rings() {
   const int nn = n_nodes();
   node_positions_.resize(nn);
   for (int i = 0; i < nn; ++i) node_positions_[i] = positions_[node_vertex_[i]];
 
-  triangle_geometry_.assign(n_faces(), TriangleGeometry{{0.0, 0.0, 0.0}, 0.0});
-  for (int f = 0; f < n_faces(); ++f) {
-    if (face_size(f) != 3) continue;
-    const int b = face_offsets_[f];
-    const glm::dvec3& p0 = positions_[face_vertices_[b]];
-    const glm::dvec3& p1 = positions_[face_vertices_[b + 1]];
-    const glm::dvec3& p2 = positions_[face_vertices_[b + 2]];
-    TriangleGeometry& g = triangle_geometry_[f];
-    g.opposite[0] = glm::length(p2 - p1);
-    g.opposite[1] = glm::length(p0 - p2);
-    g.opposite[2] = glm::length(p1 - p0);
-    g.area2 = glm::length(glm::cross(p1 - p0, p2 - p0));
-  }
-
-  node_ring_offsets_.assign(static_cast<size_t>(nn) + 1, 0);
+  fan_triangle_offsets_.assign(static_cast<size_t>(nn) + 1, 0);
+  fan_polygon_offsets_.assign(static_cast<size_t>(nn) + 1, 0);
   for (int i = 0; i < nn; ++i) {
-    int size = 0;
-    for (const int* it = node_corners_begin(i); it < node_corners_end(i); ++it) size += 1 + face_size(corner_face_[*it]);
-    node_ring_offsets_[i + 1] = node_ring_offsets_[i] + size;
+    int triangles = 0, polygon_ints = 0;
+    for (const int* it = node_corners_begin(i); it < node_corners_end(i); ++it) {
+      const int m = face_size(corner_face_[*it]);
+      if (m == 3) ++triangles;
+      else polygon_ints += m;
+    }
+    fan_triangle_offsets_[i + 1] = fan_triangle_offsets_[i] + triangles;
+    fan_polygon_offsets_[i + 1] = fan_polygon_offsets_[i] + polygon_ints;
   }
-  node_ring_.resize(node_ring_offsets_[nn]);
-  int* out = node_ring_.data();
+  fan_triangles_.resize(fan_triangle_offsets_[nn]);
+  fan_polygons_.resize(fan_polygon_offsets_[nn]);
+  FanTriangle* tri = fan_triangles_.data();
+  int* poly = fan_polygons_.data();
   for (int i = 0; i < nn; ++i) {
+    const glm::dvec3& p = node_positions_[i];
     for (const int* it = node_corners_begin(i); it < node_corners_end(i); ++it) {
       const int c = *it;
       const int f = corner_face_[c];
       const bool flip = flipped_[f] != 0;
-      *out++ = face_size(f) == 3 ? -(1 + (c - face_offsets_[f]) + 3 * flip) : face_size(f) - 1;
-      *out++ = f;
-      for (int w = flip ? prev_corner(c) : next_corner(c); w != c; w = flip ? prev_corner(w) : next_corner(w))
-        *out++ = corner_node_[w];
+      auto onext = [&](int w) { return flip ? prev_corner(w) : next_corner(w); };
+      if (face_size(f) == 3) {
+        const int cn = onext(c), cp = onext(cn);
+        const glm::dvec3& pn = positions_[face_vertices_[cn]];
+        const glm::dvec3& pp = positions_[face_vertices_[cp]];
+        *tri++ = FanTriangle{corner_node_[cn], corner_node_[cp], glm::length(pn - p), glm::length(pp - p),
+                             glm::length(pp - pn), glm::length(glm::cross(pn - p, pp - p))};
+        continue;
+      }
+      *poly++ = face_size(f) - 1;
+      for (int w = onext(c); w != c; w = onext(w)) *poly++ = corner_node_[w];
     }
   }
 }

@@ -92,22 +92,21 @@ class Mesh {
   const int* node_corners_begin(int node) const { return node_corners_.data() + node_corner_offsets_[node]; }
   const int* node_corners_end(int node) const { return node_corners_.data() + node_corner_offsets_[node + 1]; }
   int node_degree(int node) const { return node_corner_offsets_[node + 1] - node_corner_offsets_[node]; }
-  /// The propagation's view of the fan, one run per face:
-  /// [header, face, other nodes of the face in internal counter-clockwise order
-  /// starting after this node]. header >= 3 for a polygon: the count of other
-  /// nodes. header < 0 for a triangle (two other nodes): -(1 + l + 3 * flipped)
-  /// with l this node's corner index (0..2) in the caller's order.
-  const int* node_ring_begin(int node) const { return node_ring_.data() + node_ring_offsets_[node]; }
-  const int* node_ring_end(int node) const { return node_ring_.data() + node_ring_offsets_[node + 1]; }
-  static int ring_count(int header) { return header < 0 ? 2 : header; }
-
-  /// Edge lengths of triangle f opposite its corners (caller's order) and twice
-  /// its area, computed once. Undefined for faces of other sizes.
-  struct TriangleGeometry {
-    double opposite[3];
-    double area2;
+  /// One triangle of a node's fan as the propagation reads it, stored per
+  /// node so that a popped node's triangles are one contiguous read.
+  struct FanTriangle {
+    int next, prev;       // the other two nodes, counter-clockwise (internal) after this one
+    double to_next;       // |node - next|
+    double to_prev;       // |node - prev|
+    double next_prev;     // |next - prev|
+    double area2;         // twice the area
   };
-  const TriangleGeometry& triangle_geometry(int f) const { return triangle_geometry_[f]; }
+  const FanTriangle* node_triangles_begin(int node) const { return fan_triangles_.data() + fan_triangle_offsets_[node]; }
+  const FanTriangle* node_triangles_end(int node) const { return fan_triangles_.data() + fan_triangle_offsets_[node + 1]; }
+  /// The fan's faces with four or more vertices, one run each: the count of
+  /// other nodes, then those nodes counter-clockwise (internal) after this one.
+  const int* node_polygons_begin(int node) const { return fan_polygons_.data() + fan_polygon_offsets_[node]; }
+  const int* node_polygons_end(int node) const { return fan_polygons_.data() + fan_polygon_offsets_[node + 1]; }
   /// True when the fan is open: a boundary vertex, or one next to a cut.
   bool node_is_boundary(int node) const { return node_boundary_[node] != 0; }
 
@@ -141,9 +140,10 @@ class Mesh {
   std::vector<int> node_corners_;
   std::vector<std::uint8_t> node_boundary_;
   std::vector<glm::dvec3> node_positions_;
-  std::vector<int> node_ring_offsets_;
-  std::vector<int> node_ring_;
-  std::vector<TriangleGeometry> triangle_geometry_;
+  std::vector<int> fan_triangle_offsets_;
+  std::vector<FanTriangle> fan_triangles_;
+  std::vector<int> fan_polygon_offsets_;
+  std::vector<int> fan_polygons_;
 
   MeshDefects defects_;
 };
