@@ -5,6 +5,9 @@ add_library(dgpc STATIC
   src/local_map.cpp
   src/geodesic_polar.cpp
   src/graph_distance.cpp
+  src/sources.cpp
+  src/uv.cpp
+  src/nearest.cpp
 )
 target_include_directories(dgpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(dgpc PUBLIC cxx_std_17)

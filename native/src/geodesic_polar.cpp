@@ -71,7 +71,13 @@ void GeodesicPolarSolver::seed(int node, double r, double theta) {
   n.angle = theta;
 }
 
-void GeodesicPolarSolver::accept(int i, double r, double theta, double max_distance, int pa, int pb) {
+double GeodesicPolarSolver::expand_limit(int node) const {
+  // Covering: a face reaching into the radius has its vertices within one edge of
+  // it, and their updates come from neighbours within one more edge.
+  return cover_faces_ ? max_distance_ + 2.0 * mesh_.node_max_edge(node) : max_distance_;
+}
+
+void GeodesicPolarSolver::accept(int i, double r, double theta, int pa, int pb) {
   NodeState& n = nodes_[i];
   if (n.state == kUntouched) {
     touched_.push_back(i);
@@ -87,7 +93,7 @@ void GeodesicPolarSolver::accept(int i, double r, double theta, double max_dista
   n.angle = theta;
   n.parent_a = pa;
   n.parent_b = pb;
-  if (changed && r < max_distance) heap_.push_or_decrease(i, r);
+  if (changed && r < expand_limit(i)) heap_.push_or_decrease(i, r);
 }
 
 // === The extended Euclidean update (paper eqs. 7-14) of node i from the edge
@@ -107,7 +113,7 @@ void GeodesicPolarSolver::accept(int i, double r, double theta, double max_dista
 // `sigma` is +1 when (i, j, k) runs counter-clockwise in the face's internal
 // orientation, which fixes the direction of the arc from theta_j to theta_k.
 void GeodesicPolarSolver::relax(int i, int j, int k, int sigma, const Geometry& g, double eps,
-                                double max_distance, int frozen_source) {
+                                int frozen_source) {
   NodeState& ni = nodes_[i];
   if (ni.state == kFrozen) return;
   const NodeState& nj = nodes_[j];
@@ -119,7 +125,7 @@ void GeodesicPolarSolver::relax(int i, int j, int k, int sigma, const Geometry& 
 
   if (!(uk < kInfinity)) {
     if (current > from_j * (1.0 + eps) || (from_j <= current && same_parents(j, -1)))
-      accept(i, from_j, nj.angle, max_distance, j, -1);
+      accept(i, from_j, nj.angle, j, -1);
     return;
   }
   const NodeState& nk = nodes_[k];
@@ -178,11 +184,11 @@ void GeodesicPolarSolver::relax(int i, int j, int k, int sigma, const Geometry& 
     if (delta * expected < 0.0 && std::abs(delta) > 0.5 * kPi) delta += expected * kTwoPi;
     theta = wrap_near(nj.angle + alpha * delta);
   }
-  accept(i, candidate, theta, max_distance, pa, pb);
+  accept(i, candidate, theta, pa, pb);
 }
 
 // === Algorithm 1: label-correcting propagation over the fan records.
-void GeodesicPolarSolver::propagate(double max_distance, double eps, int frozen_source) {
+void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
   while (!heap_.empty()) {
     const int j = heap_.pop();
     ++popped_;
@@ -199,10 +205,10 @@ void GeodesicPolarSolver::propagate(double max_distance, double eps, int frozen_
       const double x = 0.5 * (t->to_next * t->to_next + t->to_prev * t->to_prev - t->next_prev * t->next_prev);
       if (t->next != pa && t->next != pb)
         relax(t->next, j, t->prev, -1, Geometry{t->to_next, t->next_prev, t->to_prev, x, t->area2}, eps,
-              max_distance, frozen_source);
+              frozen_source);
       if (t->prev != pa && t->prev != pb)
         relax(t->prev, j, t->next, +1, Geometry{t->to_prev, t->next_prev, t->to_next, x, t->area2}, eps,
-              max_distance, frozen_source);
+              frozen_source);
     }
     // Polygons (Section 4.2): every other vertex i from the face edges at j on
     // i's one-ring boundary, i.e. those that do not touch i. Lengths across the
@@ -223,7 +229,7 @@ void GeodesicPolarSolver::propagate(double max_distance, double eps, int frozen_
           if (k == i) continue;
           const glm::dvec3 e = mesh_.node_position(k) - pj;
           const Geometry g{l_ij, glm::length(d - e), glm::length(e), glm::dot(d, e), glm::length(glm::cross(d, e))};
-          relax(i, j, k, side, g, eps, max_distance, frozen_source);
+          relax(i, j, k, side, g, eps, frozen_source);
         }
       }
     }
@@ -244,17 +250,20 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
   }
 
   reset();
+  max_distance_ = options.max_distance;
+  cover_faces_ = options.cover_faces;
   const detail::LocalMap map = detail::build_local_map(mesh_, source, options);
   for (const detail::Seed& s : map.seeds) seed(s.node, s.r, s.theta);
   for (const int node : touched_)
-    if (node != map.frozen_source && nodes_[node].distance < options.max_distance)
+    if (node != map.frozen_source && nodes_[node].distance < expand_limit(node))
       heap_.push_or_decrease(node, nodes_[node].distance);
-  propagate(options.max_distance, options.eps, map.frozen_source);
+  propagate(options.eps, map.frozen_source);
 
   // === Sparse result per vertex. A split vertex reports its nearest fan.
   PolarCoordinates result;
   result.frame = map.frame;
   result.resolved_source = map.resolved;
+  result.mirrored = map.mirror;
   const auto order =
       detail::nearest_node_per_vertex(mesh_, touched_, mark_, [&](int node) { return nodes_[node].distance; });
   result.vertices.resize(order.size());

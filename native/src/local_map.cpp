@@ -245,14 +245,6 @@ LocalMap edge_map(const Mesh& mesh, int a, int b, double t, const GeodesicPolarO
   return map;
 }
 
-double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b, double* param) {
-  const Vec2 ab{b.x - a.x, b.y - a.y}, ap{p.x - a.x, p.y - a.y};
-  const double len2 = ab.x * ab.x + ab.y * ab.y;
-  const double u = len2 > 0.0 ? std::clamp((ap.x * ab.x + ap.y * ab.y) / len2, 0.0, 1.0) : 0.0;
-  *param = u;
-  return std::hypot(ap.x - u * ab.x, ap.y - u * ab.y);
-}
-
 // === Face source: the face mapped isometrically (best-fit plane for non-planar polygons).
 LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPolarOptions& options) {
   if (f < 0 || f >= mesh.n_faces())
@@ -264,13 +256,8 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
   auto pos = [&](int k) { return mesh.position(mesh.corner_vertex(begin + k)); };
   const dvec3 o = pos(0);
 
-  // Local edge lengths in 3D, for the relative snapping tolerances.
-  std::vector<double> edge_len(size);
   double diameter = 0.0;
-  for (int k = 0; k < size; ++k) {
-    edge_len[k] = glm::length(pos((k + 1) % size) - pos(k));
-    diameter = std::max(diameter, glm::length(pos(k) - o));
-  }
+  for (int k = 0; k < size; ++k) diameter = std::max(diameter, glm::length(pos(k) - o));
   const dvec3 normal = safe_normalize(mesh.face_normal(f));
   if (glm::length(normal) == 0.0 || diameter == 0.0) {
     // Zero-area face: no plane to map into. The nearest vertex is the only sound base point.
@@ -298,28 +285,9 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
   const Vec2 p = flat(point);
 
   // Snap to a vertex, then to an edge, within a tolerance relative to the local edge length.
-  for (int k = 0; k < size; ++k) {
-    const double local = std::min(edge_len[k], edge_len[(k + size - 1) % size]);
-    if (std::hypot(p.x - q[k].x, p.y - q[k].y) <= options.snap_tolerance * local)
-      return vertex_map(mesh, mesh.corner_vertex(begin + k), options);
-  }
-  int nearest_edge = -1;
-  double nearest = kInfinity, nearest_param = 0.0;
-  for (int k = 0; k < size; ++k) {
-    double u = 0.0;
-    const double d = point_segment_distance(p, q[k], q[(k + 1) % size], &u);
-    if (d <= options.snap_tolerance * edge_len[k]) {
-      // Keep the caller's edge direction: the point is (1-u) * v_k + u * v_{k+1}.
-      return edge_map(mesh, mesh.corner_vertex(begin + k), mesh.corner_vertex(begin + (k + 1) % size), u,
-                      options);
-    }
-    if (d < nearest) {
-      nearest = d;
-      nearest_edge = k;
-      nearest_param = u;
-    }
-  }
-  (void)nearest_param;
+  const Source snapped = snap_face_point(mesh, f, o + p.x * e1 + p.y * e2, options.snap_tolerance);
+  if (snapped.kind == Source::Kind::Vertex) return vertex_map(mesh, snapped.vertex, options);
+  if (snapped.kind == Source::Kind::Edge) return edge_map(mesh, snapped.edge_a, snapped.edge_b, snapped.t, options);
   // Winding number: the point must be inside the (possibly non-convex) polygon.
   int winding = 0;
   for (int k = 0; k < size; ++k) {
@@ -332,9 +300,7 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
       --winding;
     }
   }
-  if (winding == 0)
-    throw InvalidInput("face source point lies outside face " + std::to_string(f) + ", " +
-                       std::to_string(nearest) + " from its edge " + std::to_string(nearest_edge));
+  if (winding == 0) throw InvalidInput("face source point lies outside face " + std::to_string(f));
 
   LocalMap map;
   map.resolved = Source::on_face(f, o + p.x * e1 + p.y * e2);

@@ -339,8 +339,12 @@ void Mesh::build_rings() {
   fan_polygons_.resize(fan_polygon_offsets_[nn]);
   FanTriangle* tri = fan_triangles_.data();
   int* poly = fan_polygons_.data();
+  node_max_edge_.assign(nn, 0.0);
   for (int i = 0; i < nn; ++i) {
     const glm::dvec3& p = node_positions_[i];
+    for (const int* it = node_corners_begin(i); it < node_corners_end(i); ++it)
+      for (const int w : {next_corner(*it), prev_corner(*it)})
+        node_max_edge_[i] = std::max(node_max_edge_[i], glm::length(positions_[face_vertices_[w]] - p));
     for (const int* it = node_corners_begin(i); it < node_corners_end(i); ++it) {
       const int c = *it;
       const int f = corner_face_[c];

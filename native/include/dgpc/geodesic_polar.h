@@ -21,6 +21,10 @@ struct GeodesicPolarOptions {
   std::optional<glm::dvec3> direction;  // theta = 0 along this 3D direction; default per source kind
   double snap_tolerance = 1e-6;     // a face point this close to a vertex or edge, relative to the
                                     // local edge length, is treated as that vertex or edge point
+  bool cover_faces = false;         // also expand vertices within twice their longest edge beyond
+                                    // max_distance, so that every face reaching into the radius
+                                    // gets all its vertices, computed from expanded neighbours
+                                    // (decals on coarse meshes)
 };
 
 /// Tangent basis at the source. theta = 0 along e1, theta = pi/2 along e2;
@@ -45,6 +49,7 @@ struct PolarCoordinates {
   std::vector<double> angle;     // theta in [0, 2*pi), one per entry
   Frame frame;                   // tangent basis at the source; theta = 0 along e1
   Source resolved_source;        // the source after snapping (a face point may become a vertex or edge)
+  bool mirrored = false;         // theta runs clockwise in the mesh's internal orientation (see Mesh::is_flipped)
   PropagationStats stats;
 };
 
@@ -81,9 +86,10 @@ class GeodesicPolarSolver {
 
   void reset();
   void seed(int node, double r, double theta);
-  void propagate(double max_distance, double eps, int frozen_source);
-  void relax(int i, int j, int k, int sigma, const Geometry& g, double eps, double max_distance, int frozen_source);
-  void accept(int i, double r, double theta, double max_distance, int pa, int pb);
+  void propagate(double eps, int frozen_source);
+  double expand_limit(int node) const;  // expand below this distance
+  void relax(int i, int j, int k, int sigma, const Geometry& g, double eps, int frozen_source);
+  void accept(int i, double r, double theta, int pa, int pb);
 
   const Mesh& mesh_;
   std::vector<NodeState> nodes_;
@@ -91,6 +97,8 @@ class GeodesicPolarSolver {
   std::vector<char> mark_;
   detail::IndexedHeap heap_;
   std::int64_t popped_ = 0;
+  double max_distance_ = kInfinity;
+  bool cover_faces_ = false;
 };
 
 /// One-shot wrapper around GeodesicPolarSolver.

@@ -107,6 +107,8 @@ class Mesh {
   /// other nodes, then those nodes counter-clockwise (internal) after this one.
   const int* node_polygons_begin(int node) const { return fan_polygons_.data() + fan_polygon_offsets_[node]; }
   const int* node_polygons_end(int node) const { return fan_polygons_.data() + fan_polygon_offsets_[node + 1]; }
+  /// Length of the node's longest face edge.
+  double node_max_edge(int node) const { return node_max_edge_[node]; }
   /// True when the fan is open: a boundary vertex, or one next to a cut.
   bool node_is_boundary(int node) const { return node_boundary_[node] != 0; }
 
@@ -140,6 +142,7 @@ class Mesh {
   std::vector<int> node_corners_;
   std::vector<std::uint8_t> node_boundary_;
   std::vector<glm::dvec3> node_positions_;
+  std::vector<double> node_max_edge_;
   std::vector<int> fan_triangle_offsets_;
   std::vector<FanTriangle> fan_triangles_;
   std::vector<int> fan_polygon_offsets_;

@@ -41,3 +41,16 @@ struct Source {
 };
 
 }  // namespace dgpc
+
+namespace dgpc {
+
+class Mesh;
+
+/// The base point for a 3D point on face `face`: a vertex source when the point
+/// is within `tolerance` times the vertex's shorter face edge of it, an edge
+/// source when within `tolerance` times an edge's length of that edge, and a
+/// face source otherwise. Distances are measured in 3D.
+/// \throws InvalidInput if `face` is out of range.
+Source snap_face_point(const Mesh& mesh, int face, const glm::dvec3& point, double tolerance);
+
+}  // namespace dgpc

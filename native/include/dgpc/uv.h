@@ -1,0 +1,49 @@
+#pragma once
+
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "dgpc/geodesic_polar.h"
+#include "dgpc/mesh.h"
+
+namespace dgpc {
+
+/// How polar coordinates become decal texture coordinates.
+struct DecalOptions {
+  double size = 1.0;       // world size S of the decal square's side
+  double rotation = 0.0;   // phi: counter-clockwise rotation of the image, radians
+};
+
+/// Decal UVs for the corners of the faces the decal covers.
+struct DecalUV {
+  std::vector<int> faces;         // faces whose vertices were all reached, sorted
+  std::vector<int> corners;       // every corner of those faces, in face order
+  std::vector<glm::dvec2> uv;     // one per entry of `corners`
+};
+
+/// uv = 0.5 + (r cos(theta - phi), r sin(theta - phi)) / S, per corner of each
+/// face whose vertices all have coordinates. The polar coordinates must have
+/// theta = 0 along the image's right direction (see `decal_right`).
+/// \throws InvalidInput if size <= 0 or values are not finite.
+DecalUV decal_uv(const Mesh& mesh, const PolarCoordinates& polar, const DecalOptions& options);
+
+/// The decal's right direction at the source: up x normal, so that the
+/// image's +v follows `up` projected onto the surface and +u points right.
+/// \throws InvalidInput if `up` is zero or parallel to `normal`.
+glm::dvec3 decal_right(const glm::dvec3& up, const glm::dvec3& normal);
+
+/// Area distortion per covered face (paper Section 5.3).
+struct FaceDistortion {
+  std::vector<double> sigma;  // log(area 3D / area UV); 0 for folded or degenerate faces
+  std::vector<char> folded;   // the face's UV polygon has non-positive signed area
+};
+
+/// sigma = log(area(3D) / area(UV)) for each face of `uv.faces`, where the UV
+/// area is signed in the orientation that theta runs counter-clockwise in.
+/// Areas in 3D are the polygons' vector areas; UV areas scale with size^2.
+FaceDistortion face_distortion(const Mesh& mesh, const DecalUV& uv, const PolarCoordinates& polar,
+                               const DecalOptions& options);
+
+}  // namespace dgpc

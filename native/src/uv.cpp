@@ -1,0 +1,84 @@
+#include "dgpc/uv.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "dgpc/errors.h"
+
+namespace dgpc {
+
+glm::dvec3 decal_right(const glm::dvec3& up, const glm::dvec3& normal) {
+  const glm::dvec3 right = glm::cross(up, normal);
+  const double len = glm::length(right);
+  if (!(len > 1e-9 * glm::length(up) * glm::length(normal)))
+    throw InvalidInput("up direction is zero or parallel to the surface normal at the source");
+  return right / len;
+}
+
+DecalUV decal_uv(const Mesh& mesh, const PolarCoordinates& polar, const DecalOptions& options) {
+  if (!(options.size > 0.0) || !std::isfinite(options.size))
+    throw InvalidInput("decal size must be finite and > 0, got " + std::to_string(options.size));
+  if (!std::isfinite(options.rotation)) throw InvalidInput("decal rotation must be finite");
+  const auto& vs = polar.vertices;
+  auto slot = [&](int v) {
+    const auto it = std::lower_bound(vs.begin(), vs.end(), v);
+    return it != vs.end() && *it == v ? static_cast<int>(it - vs.begin()) : -1;
+  };
+
+  // === Faces around the reached vertices whose every vertex was reached.
+  DecalUV out;
+  for (const int v : vs)
+    for (const int* it = mesh.vertex_corners_begin(v); it < mesh.vertex_corners_end(v); ++it)
+      out.faces.push_back(mesh.corner_face(*it));
+  std::sort(out.faces.begin(), out.faces.end());
+  out.faces.erase(std::unique(out.faces.begin(), out.faces.end()), out.faces.end());
+  std::vector<int> covered;
+  covered.reserve(out.faces.size());
+  const double scale = 1.0 / options.size;
+  for (const int f : out.faces) {
+    bool all = true;
+    for (int c = mesh.face_begin(f); c < mesh.face_end(f) && all; ++c) all = slot(mesh.corner_vertex(c)) >= 0;
+    if (!all) continue;
+    covered.push_back(f);
+    for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c) {
+      const int k = slot(mesh.corner_vertex(c));
+      const double a = polar.angle[k] - options.rotation;
+      out.corners.push_back(c);
+      out.uv.push_back({0.5 + polar.distance[k] * std::cos(a) * scale, 0.5 + polar.distance[k] * std::sin(a) * scale});
+    }
+  }
+  out.faces = std::move(covered);
+  return out;
+}
+
+FaceDistortion face_distortion(const Mesh& mesh, const DecalUV& uv, const PolarCoordinates& polar,
+                               const DecalOptions& options) {
+  FaceDistortion out;
+  out.sigma.reserve(uv.faces.size());
+  out.folded.reserve(uv.faces.size());
+  size_t k = 0;  // uv.corners runs through the faces in order
+  const double world_per_uv = options.size * options.size;
+  for (const int f : uv.faces) {
+    const int n = mesh.face_size(f);
+    double area_uv = 0.0;  // shoelace, in the caller's corner order
+    for (int t = 0; t < n; ++t) {
+      const glm::dvec2& a = uv.uv[k + t];
+      const glm::dvec2& b = uv.uv[k + (t + 1) % n];
+      area_uv += 0.5 * (a.x * b.y - a.y * b.x);
+    }
+    k += n;
+    // Orient like theta: positive when the face runs counter-clockwise in the polar map.
+    const double orient = (mesh.is_flipped(f) ? -1.0 : 1.0) * (polar.mirrored ? -1.0 : 1.0);
+    area_uv *= orient * world_per_uv;
+    const double area_3d = 0.5 * glm::length(mesh.face_normal(f));
+    const bool folded = !(area_uv > 0.0);
+    out.folded.push_back(folded);
+    out.sigma.push_back(folded || !(area_3d > 0.0) ? 0.0 : std::log(area_3d / area_uv));
+  }
+  return out;
+}
+
+}  // namespace dgpc

@@ -1,0 +1,128 @@
+#include "dgpc/uv.h"
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "dgpc/nearest.h"
+#include "shapes.h"
+#include "test_support.h"
+
+namespace dgpc::test {
+namespace {
+
+// Decal on the z = 0 plane with up = +y: u = 0.5 + (x - x0) / S, v = 0.5 + (y - y0) / S.
+TEST(DecalUv, PlanarGridIsAnalytic) {
+  const Mesh mesh = make_mesh(mixed_polygon_mesh(3));
+  const glm::dvec3 p(2.3, 4.6, 0.0);
+  const SurfacePoint at = nearest_surface_point(mesh, p + glm::dvec3(0, 0, 0.5));
+  EXPECT_NEAR(glm::length(at.point - p), 0.0, 1e-15);
+  GeodesicPolarOptions options;
+  options.direction = decal_right({0, 1, 0}, {0, 0, 1});
+  EXPECT_NEAR(glm::length(*options.direction - glm::dvec3(1, 0, 0)), 0.0, 1e-15);
+  options.max_distance = 2.0;
+  options.cover_faces = true;
+  const PolarCoordinates polar = geodesic_polar(mesh, at.source, options);
+  for (double rotation : {0.0, 0.5}) {
+    const DecalOptions decal{2.5, rotation};
+    const DecalUV uv = decal_uv(mesh, polar, decal);
+    ASSERT_FALSE(uv.faces.empty());
+    ASSERT_EQ(uv.corners.size(), uv.uv.size());
+    // Exact on every face that reaches into the radius.
+    auto reaches_in = [&](int c) {
+      const int f = mesh.corner_face(c);
+      for (int q = mesh.face_begin(f); q < mesh.face_end(f); ++q)
+        if (glm::length(mesh.position(mesh.corner_vertex(q)) - p) < options.max_distance) return true;
+      return false;
+    };
+    for (size_t k = 0; k < uv.corners.size(); ++k) {
+      if (!reaches_in(uv.corners[k])) continue;
+      const glm::dvec3 d = mesh.position(mesh.corner_vertex(uv.corners[k])) - p;
+      const double c = std::cos(rotation), s = std::sin(rotation);
+      EXPECT_NEAR(uv.uv[k].x, 0.5 + (c * d.x + s * d.y) / decal.size, 1e-12);
+      EXPECT_NEAR(uv.uv[k].y, 0.5 + (-s * d.x + c * d.y) / decal.size, 1e-12);
+    }
+    const FaceDistortion sigma = face_distortion(mesh, uv, polar, decal);
+    ASSERT_EQ(sigma.sigma.size(), uv.faces.size());
+    for (size_t f = 0, k = 0; f < sigma.sigma.size(); k += mesh.face_size(uv.faces[f]), ++f) {
+      if (!reaches_in(uv.corners[k])) continue;
+      EXPECT_FALSE(sigma.folded[f]);
+      EXPECT_NEAR(sigma.sigma[f], 0.0, 1e-12);
+    }
+  }
+}
+
+TEST(DecalUv, CoversEveryFaceTheDecalTouches) {
+  // Faces larger than the decal: a 2 x 2 quad grid of unit cells, decal of size 0.3
+  // near an interior edge. Every face reaching into the decal's disk must be whole.
+  const Mesh mesh = make_mesh(quad_grid(2, 2));
+  const glm::dvec3 p(0.9, 0.5, 0.0);
+  const double size = 0.3, radius = size * std::sqrt(0.5);
+  GeodesicPolarOptions options;
+  options.direction = glm::dvec3(1, 0, 0);
+  options.max_distance = radius;
+  options.cover_faces = true;
+  const PolarCoordinates polar = geodesic_polar(mesh, Source::on_face(0, p), options);
+  const DecalUV uv = decal_uv(mesh, polar, DecalOptions{size, 0.0});
+  // The disk reaches across x = 1 into face 1; both faces are whole and exact.
+  ASSERT_GE(uv.faces.size(), 2u);
+  EXPECT_EQ(uv.faces[0], 0);
+  EXPECT_EQ(uv.faces[1], 1);
+  for (size_t k = 0; k < 8; ++k) {
+    const glm::dvec3 d = mesh.position(mesh.corner_vertex(uv.corners[k])) - p;
+    EXPECT_NEAR(uv.uv[k].x, 0.5 + d.x / size, 1e-12);
+    EXPECT_NEAR(uv.uv[k].y, 0.5 + d.y / size, 1e-12);
+  }
+}
+
+TEST(DecalUv, CurvedSurfaceHasPositiveAndNegativeDistortion) {
+  const Mesh mesh = make_mesh(hemisphere(4));
+  GeodesicPolarOptions options;
+  options.direction = decal_right({0, 1, 0}, {0, 0, 1});
+  options.max_distance = 1.2;
+  const PolarCoordinates polar = geodesic_polar(mesh, Source::at_vertex(0), options);
+  const DecalOptions decal{2.0, 0.0};
+  const DecalUV uv = decal_uv(mesh, polar, decal);
+  const FaceDistortion sigma = face_distortion(mesh, uv, polar, decal);
+  // Geodesic polar maps of a sphere compress area: the image is stretched less
+  // than the surface, so 3D area < UV area away from the pole.
+  double min_sigma = 0.0;
+  for (size_t f = 0; f < sigma.sigma.size(); ++f) {
+    EXPECT_FALSE(sigma.folded[f]);
+    min_sigma = std::min(min_sigma, sigma.sigma[f]);
+    EXPECT_LT(sigma.sigma[f], 1e-2);
+  }
+  EXPECT_LT(min_sigma, -0.05);
+}
+
+TEST(DecalUv, BadArgumentsAreRefused) {
+  expect_invalid([] { decal_right({0, 0, 2}, {0, 0, 1}); }, "parallel to the surface normal");
+  const Mesh mesh = make_mesh(triangle_grid(2, 2));
+  const PolarCoordinates polar = geodesic_polar(mesh, Source::at_vertex(4));
+  expect_invalid([&] { decal_uv(mesh, polar, DecalOptions{0.0, 0.0}); }, "decal size must be finite and > 0");
+}
+
+TEST(NearestSurfacePoint, ProjectsAndSnaps) {
+  const Mesh mesh = make_mesh(triangle_grid(4, 4));
+  const SurfacePoint inside = nearest_surface_point(mesh, {1.7, 1.2, -3.0});
+  EXPECT_NEAR(glm::length(inside.point - glm::dvec3(1.7, 1.2, 0.0)), 0.0, 1e-15);
+  EXPECT_NEAR(inside.distance, 3.0, 1e-15);
+  EXPECT_EQ(inside.source.kind, Source::Kind::Face);
+  const SurfacePoint vertex = nearest_surface_point(mesh, {2.0 + 1e-9, 2.0, 0.4});
+  EXPECT_EQ(vertex.source.kind, Source::Kind::Vertex);
+  EXPECT_EQ(vertex.source.vertex, 12);
+  const SurfacePoint edge = nearest_surface_point(mesh, {2.5, 2.0 - 1e-9, 0.1});
+  EXPECT_EQ(edge.source.kind, Source::Kind::Edge);
+  const SurfacePoint outside = nearest_surface_point(mesh, {-1.0, -1.0, 0.0});  // beyond the corner
+  EXPECT_EQ(outside.source.kind, Source::Kind::Vertex);
+  EXPECT_EQ(outside.source.vertex, 0);
+  const Mesh polygons = make_mesh(mixed_polygon_mesh(2));
+  const SurfacePoint hex = nearest_surface_point(polygons, {1.0, 2.5, 1.0});
+  EXPECT_EQ(polygons.face_size(hex.face), 6);
+  EXPECT_NEAR(glm::length(hex.point - glm::dvec3(1.0, 2.5, 0.0)), 0.0, 1e-15);
+  expect_invalid([&] { nearest_surface_point(mesh, {NAN, 0, 0}); }, "not finite");
+}
+
+}  // namespace
+}  // namespace dgpc::test
