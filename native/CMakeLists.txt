@@ -29,3 +29,39 @@ if(DGPC_BUILD_CLI)
   target_link_libraries(dgpc_cli PRIVATE dgpc_io)
   target_compile_options(dgpc_cli PRIVATE -Wall -Wextra -Wpedantic)
 endif()
+
+if(DGPC_BUILD_PYTHON)
+  # Blender 3.4 (Debian) and the bpy 4.x module both run CPython 3.11: build for
+  # exactly that interpreter and its headers, whatever python3 is first on PATH.
+  set(DGPC_PYTHON "/usr/bin/python3.11" CACHE FILEPATH "CPython 3.11 to build the module for")
+  set(Python_EXECUTABLE "${DGPC_PYTHON}")
+  find_package(Python 3.11 EXACT REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(dgpc_python python/module.cpp)
+  set_target_properties(dgpc_python PROPERTIES OUTPUT_NAME _dgpc LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  target_link_libraries(dgpc_python PRIVATE dgpc)
+endif()
+
+if(DGPC_BUILD_PYTHON)
+  # The add-on as Blender installs it: its Python files plus the compiled core,
+  # assembled in build/addon/dgpc_decal; `addon_zip` packs the installable zip.
+  set(DGPC_ADDON_SOURCES __init__.py native.py core.py bl_mesh.py props.py ops.py ui.py)
+  set(DGPC_ADDON_DIR ${CMAKE_BINARY_DIR}/addon/dgpc_decal)
+  set(_addon_outputs)
+  foreach(f ${DGPC_ADDON_SOURCES})
+    add_custom_command(OUTPUT ${DGPC_ADDON_DIR}/${f}
+      COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/addon/dgpc_decal/${f} ${DGPC_ADDON_DIR}/${f}
+      DEPENDS ${PROJECT_SOURCE_DIR}/addon/dgpc_decal/${f})
+    list(APPEND _addon_outputs ${DGPC_ADDON_DIR}/${f})
+  endforeach()
+  add_custom_target(addon ALL
+    COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:dgpc_python> ${DGPC_ADDON_DIR}/
+    DEPENDS dgpc_python ${_addon_outputs}
+    COMMENT "Assembling the Blender add-on in ${DGPC_ADDON_DIR}")
+  add_custom_target(addon_zip
+    COMMAND ${CMAKE_COMMAND} -E tar cf ${CMAKE_BINARY_DIR}/dgpc_decal.zip --format=zip dgpc_decal
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/addon
+    DEPENDS addon
+    COMMENT "Packing ${CMAKE_BINARY_DIR}/dgpc_decal.zip")
+endif()

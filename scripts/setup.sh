@@ -3,7 +3,8 @@
 # Safe to run repeatedly; installs nothing when everything is present.
 set -euo pipefail
 
-packages=(g++ make cmake pkg-config libglm-dev libgtest-dev libtinyobjloader-dev)
+packages=(g++ make cmake pkg-config libglm-dev libgtest-dev libtinyobjloader-dev
+          python3-dev python3-numpy python3-pytest python3-venv pybind11-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

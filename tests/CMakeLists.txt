@@ -20,3 +20,11 @@ gtest_discover_tests(dgpc_tests DISCOVERY_TIMEOUT 60)
 if(DGPC_BUILD_CLI)
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:dgpc_cli>)
 endif()
+
+if(DGPC_BUILD_PYTHON)
+  # pytest on the module and the add-on's pure logic, with Blender's Python (3.11).
+  add_test(NAME pytest
+    COMMAND ${DGPC_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(pytest PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_BINARY_DIR}/addon;DGPC_CLI=$<TARGET_FILE:dgpc_cli>")
+endif()

@@ -1,0 +1,212 @@
+"""Decal stamping logic on plain numpy arrays: no bpy, testable under pytest.
+
+A stamp maps a decal square of world size S, centred at a base point, onto the
+surface with geodesic polar coordinates (r, theta), theta = 0 along the decal's
+right = up x normal:
+
+    uv = 0.5 + (r cos(theta - phi), r sin(theta - phi)) / S
+
+Every face the decal's disk reaches into gets exact UVs; all other corners get
+OUTSIDE_UV, so a clipped image never shows there.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import native
+
+OUTSIDE_UV = (-1.0, -1.0)
+NEUTRAL = (0.5, 0.5, 0.5, 1.0)  # faces outside the decal
+FOLDED = (0.0, 0.0, 0.0, 1.0)   # faces that fold over in the parameter domain
+UNREACHED_DISTANCE = -1.0       # per-vertex distance attribute where the query did not reach
+SIGMA_FLOOR = 1e-3              # |sigma| below this (0.1 % area change) is noise: colours stay white
+
+
+@dataclass(frozen=True)
+class StampSettings:
+    size: float                     # world size S of the decal square
+    rotation: float = 0.0           # phi, radians, counter-clockwise
+    up: tuple | None = None         # world up; None: +Z, or +Y where +Z is along the normal
+    eps: float = 1e-12              # DGPC acceptance threshold
+    margin: float = 0.05            # extra radius beyond the square's half-diagonal, relative
+    strict: bool = False            # refuse tolerated mesh defects
+
+
+@dataclass(frozen=True)
+class BasePoint:
+    vertex: int | None = None       # a vertex index, or
+    point: tuple | None = None      # a 3D point (object space), taken to the nearest surface point
+
+
+@dataclass
+class MeshArrays:
+    positions: np.ndarray           # (n,3) float32 or float64
+    face_offsets: np.ndarray        # (F+1,) int: Blender's loop_start plus the total
+    corner_vertices: np.ndarray     # (C,) int: loops' vertex_index
+
+    @staticmethod
+    def from_blender_layout(positions, loop_start, loop_total, corner_vertices):
+        offsets = np.empty(len(loop_start) + 1, dtype=np.int32)
+        offsets[:-1] = loop_start
+        offsets[-1] = len(corner_vertices)
+        # Blender stores each face's loops contiguously, in face order.
+        if not np.array_equal(np.diff(offsets), np.asarray(loop_total)):
+            raise ValueError("faces' corners are not stored contiguously in face order")
+        return MeshArrays(np.asarray(positions), offsets, np.asarray(corner_vertices))
+
+    def signature(self) -> bytes:
+        h = hashlib.blake2b(digest_size=16)
+        for a in (self.positions, self.face_offsets, self.corner_vertices):
+            a = np.ascontiguousarray(a)
+            h.update(str((a.dtype, a.shape)).encode())
+            h.update(a.data)
+        return h.digest()
+
+
+@dataclass
+class StampResult:
+    corner_uv: np.ndarray           # (C,2) float32
+    corner_color: np.ndarray | None  # (C,4) float32, distortion colours
+    vertex_distance: np.ndarray     # (n,) float32, UNREACHED_DISTANCE where not reached
+    vertex_angle: np.ndarray        # (n,) float32
+    covered_faces: int
+    max_abs_sigma: float
+    folded_faces: int
+    defects: dict = field(default_factory=dict)
+    source: dict = field(default_factory=dict)
+
+
+class MeshCache:
+    """One native mesh and solver per mesh signature, reused across stamps."""
+
+    def __init__(self, capacity: int = 4):
+        self.capacity = capacity
+        self._entries: dict[bytes, tuple] = {}
+
+    def get(self, arrays: MeshArrays, strict: bool = False):
+        key = arrays.signature() + bytes([strict])
+        entry = self._entries.pop(key, None)
+        if entry is None:
+            dgpc = native.load()
+            mesh = dgpc.Mesh(arrays.positions, arrays.face_offsets, arrays.corner_vertices, strict=strict)
+            entry = (mesh, dgpc.Solver(mesh))
+        self._entries[key] = entry  # most recently used last
+        while len(self._entries) > self.capacity:
+            self._entries.pop(next(iter(self._entries)))
+        return entry
+
+
+def default_up(normal) -> np.ndarray:
+    """+Z, or +Y where +Z is (nearly) along the normal."""
+    n = np.asarray(normal, dtype=float)
+    return np.array([0.0, 1.0, 0.0]) if abs(n[2]) > 0.999 * np.linalg.norm(n) else np.array([0.0, 0.0, 1.0])
+
+
+def distortion_colors(sigma, folded, inside) -> np.ndarray:
+    """Per-face RGBA: white for sigma = 0, blue for stretch, red for compression,
+    scaled by the largest |sigma| inside the decal (at least SIGMA_FLOOR, so that
+    float32 noise on a flat surface stays white); black where folded; neutral outside."""
+    sigma = np.asarray(sigma, dtype=float)
+    colors = np.tile(np.asarray(NEUTRAL, dtype=np.float32), (len(sigma), 1))
+    live = inside & ~folded
+    scale = max(float(np.max(np.abs(sigma[live]))) if np.any(live) else 0.0, SIGMA_FLOOR)
+    t = np.clip(np.abs(sigma) / scale, 0.0, 1.0)
+    white = np.ones((len(sigma), 3))
+    stretch = np.stack([1 - t, 1 - t, np.ones_like(t)], axis=1)     # towards blue
+    compress = np.stack([np.ones_like(t), 1 - t, 1 - t], axis=1)    # towards red
+    rgb = np.where((sigma > 0)[:, None], stretch, np.where((sigma < 0)[:, None], compress, white))
+    colors[live, :3] = rgb[live]
+    colors[inside & folded] = FOLDED
+    return colors
+
+
+def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: StampSettings,
+          with_colors: bool = True) -> StampResult:
+    """Compute the decal UVs (and distortion colours) for one stamp. Raises ValueError."""
+    if not (settings.size > 0 and math.isfinite(settings.size)):
+        raise ValueError(f"decal size must be a positive number, got {settings.size}")
+    if len(arrays.face_offsets) < 2:
+        raise ValueError("the mesh has no faces")
+    dgpc = native.load()
+    mesh, solver = cache.get(arrays, settings.strict)
+
+    if base.vertex is not None:
+        if not 0 <= base.vertex < mesh.n_vertices:
+            raise ValueError(f"vertex {base.vertex} is out of range for {mesh.n_vertices} vertices")
+        source = {"vertex": int(base.vertex)}
+    elif base.point is not None:
+        hit = dgpc.nearest_surface_point(mesh, np.asarray(base.point, dtype=float))
+        if hit["kind"] == "vertex":
+            source = {"vertex": hit["vertex"]}
+        elif hit["kind"] == "edge":
+            source = {"edge": hit["edge"]}
+        else:
+            source = {"face": hit["face"], "point": hit["point"]}
+    else:
+        raise ValueError("no base point: give a vertex or a point")
+
+    # The normal at the source fixes right = up x normal; a one-ring query is enough.
+    probe = solver.compute(**source, max_distance=1e-300)
+    normal = probe.frame[2]
+    up = np.asarray(settings.up, dtype=float) if settings.up is not None else default_up(normal)
+    right = dgpc.decal_right(up, normal)
+
+    radius = settings.size * math.sqrt(0.5) * (1.0 + settings.margin)
+    polar = solver.compute(**source, direction=right, max_distance=radius, eps=settings.eps, cover_faces=True)
+    decal = dgpc.decal_uv(mesh, polar, settings.size, settings.rotation)
+
+    n_corners = len(arrays.corner_vertices)
+    corner_uv = np.empty((n_corners, 2), dtype=np.float32)
+    corner_uv[:] = OUTSIDE_UV
+    corner_uv[decal["corners"]] = decal["uv"]
+
+    # Faces inside the decal: their UV box meets the unit square.
+    face_sizes = np.diff(arrays.face_offsets)[decal["faces"]]
+    starts = np.concatenate(([0], np.cumsum(face_sizes)[:-1])).astype(np.int64)
+    uv = decal["uv"]
+    lo = np.minimum.reduceat(uv, starts, axis=0) if len(starts) else np.zeros((0, 2))
+    hi = np.maximum.reduceat(uv, starts, axis=0) if len(starts) else np.zeros((0, 2))
+    inside = np.all(lo <= 1.0, axis=1) & np.all(hi >= 0.0, axis=1)
+
+    corner_color = None
+    if with_colors:
+        face_colors = distortion_colors(decal["sigma"], decal["folded"], inside)
+        corner_color = np.empty((n_corners, 4), dtype=np.float32)
+        corner_color[:] = NEUTRAL
+        corner_color[decal["corners"]] = np.repeat(face_colors, face_sizes, axis=0)
+
+    n = len(arrays.positions)
+    vertex_distance = np.full(n, UNREACHED_DISTANCE, dtype=np.float32)
+    vertex_angle = np.zeros(n, dtype=np.float32)
+    vertex_distance[polar.vertices] = polar.distance
+    vertex_angle[polar.vertices] = polar.angle
+
+    sigma_inside = decal["sigma"][inside & ~decal["folded"]]
+    return StampResult(
+        corner_uv=corner_uv,
+        corner_color=corner_color,
+        vertex_distance=vertex_distance,
+        vertex_angle=vertex_angle,
+        covered_faces=int(np.count_nonzero(inside)),
+        max_abs_sigma=float(np.max(np.abs(sigma_inside))) if len(sigma_inside) else 0.0,
+        folded_faces=int(np.count_nonzero(inside & decal["folded"])),
+        defects=mesh.defects,
+        source=polar.source,
+    )
+
+
+def describe_defects(defects: dict) -> str | None:
+    """A one-line warning for tolerated defects, or None."""
+    names = {
+        "nonmanifold_edges": "non-manifold edges",
+        "split_vertices": "bow-tie vertices",
+        "flipped_faces": "flipped faces",
+        "orientation_cuts": "non-orientable cuts",
+    }
+    parts = [f"{count} {names[key]}" for key, count in defects.items() if count]
+    return ("mesh has " + ", ".join(parts) + " (handled; the stamp is valid away from them)") if parts else None

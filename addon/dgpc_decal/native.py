@@ -1,0 +1,23 @@
+"""Loads the compiled core that ships inside this add-on's folder (no bpy)."""
+
+import importlib
+import sys
+
+BUILD_HINT = (
+    "build it with `bash scripts/build.sh` in the dgpc checkout (it needs CPython "
+    f"{sys.version_info.major}.{sys.version_info.minor}), then reinstall the add-on from build/addon"
+)
+
+
+def load():
+    """Return the `_dgpc` extension module, or raise ImportError saying how to build it."""
+    try:
+        return importlib.import_module(f"{__package__}._dgpc")
+    except ImportError as error:
+        message = str(error)
+        if "No module named" in message:
+            raise ImportError(f"dgpc: the native module is missing from the add-on; {BUILD_HINT}") from error
+        raise ImportError(
+            f"dgpc: the native module does not load in this Python ({sys.version.split()[0]}): "
+            f"{message}; {BUILD_HINT}"
+        ) from error

@@ -1,0 +1,231 @@
+// pybind11 binding: numpy arrays <-> core types, nothing else. Compute runs
+// without the GIL; InvalidInput becomes ValueError with the core's message.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dgpc/errors.h"
+#include "dgpc/geodesic_polar.h"
+#include "dgpc/mesh.h"
+#include "dgpc/nearest.h"
+#include "dgpc/uv.h"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace {
+
+using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// Index arrays must already be integers: forcecast would silently truncate floats.
+std::vector<int> to_indices(const py::array& a, const char* name) {
+  if (a.ndim() != 1) throw dgpc::InvalidInput(std::string(name) + " must be 1-dimensional");
+  const char kind = a.dtype().kind();
+  if (kind != 'i' && kind != 'u')
+    throw dgpc::InvalidInput(std::string(name) + " must be an int32 or int64 array, got dtype " +
+                             std::string(py::str(a.dtype())));
+  const auto wide = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  std::vector<int> out(wide.size());
+  const std::int64_t* p = wide.data();
+  for (py::ssize_t k = 0; k < wide.size(); ++k) {
+    if (p[k] < std::numeric_limits<int>::min() || p[k] > std::numeric_limits<int>::max())
+      throw dgpc::InvalidInput(std::string(name) + "[" + std::to_string(k) + "] = " + std::to_string(p[k]) +
+                               " does not fit in 32 bits");
+    out[k] = static_cast<int>(p[k]);
+  }
+  return out;
+}
+
+glm::dvec3 to_vec3(const Doubles& a, const char* name) {
+  if (a.size() != 3) throw dgpc::InvalidInput(std::string(name) + " must have 3 components");
+  return {a.data()[0], a.data()[1], a.data()[2]};
+}
+
+py::array_t<double> vec3_array(const glm::dvec3& v) {
+  py::array_t<double> out(3);
+  for (int k = 0; k < 3; ++k) out.mutable_data()[k] = v[k];
+  return out;
+}
+
+template <class T>
+py::array_t<T> array_of(const std::vector<T>& v) {
+  py::array_t<T> out(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), out.mutable_data());
+  return out;
+}
+
+dgpc::Mesh make_mesh(const py::array& positions, const py::array& face_offsets, const py::array& face_vertices,
+                     bool strict) {
+  const char kind = positions.dtype().kind();
+  if (kind != 'f') throw dgpc::InvalidInput("positions must be float32 or float64, got dtype " +
+                                            std::string(py::str(positions.dtype())));
+  const Doubles p = Doubles::ensure(positions);
+  if (p.ndim() != 2 || p.shape(1) != 3) throw dgpc::InvalidInput("positions must have shape (n, 3)");
+  std::vector<glm::dvec3> xyz(p.shape(0));
+  for (py::ssize_t v = 0; v < p.shape(0); ++v) xyz[v] = {p.at(v, 0), p.at(v, 1), p.at(v, 2)};
+  std::vector<int> offsets = to_indices(face_offsets, "face_offsets");
+  std::vector<int> corners = to_indices(face_vertices, "face_vertices");
+  py::gil_scoped_release release;
+  return dgpc::Mesh(std::move(xyz), std::move(offsets), std::move(corners), dgpc::MeshOptions{strict});
+}
+
+dgpc::Source make_source(std::optional<int> vertex, std::optional<std::tuple<int, int, double>> edge,
+                         std::optional<int> face, std::optional<Doubles> point) {
+  const int given = vertex.has_value() + edge.has_value() + face.has_value();
+  if (given != 1) throw dgpc::InvalidInput("give exactly one of vertex=, edge=(a, b, t), face= (with point=)");
+  if (vertex) return dgpc::Source::at_vertex(*vertex);
+  if (edge) return dgpc::Source::on_edge(std::get<0>(*edge), std::get<1>(*edge), std::get<2>(*edge));
+  if (!point) throw dgpc::InvalidInput("a face source needs point=(x, y, z)");
+  return dgpc::Source::on_face(*face, to_vec3(*point, "point"));
+}
+
+py::dict source_dict(const dgpc::Source& s) {
+  switch (s.kind) {
+    case dgpc::Source::Kind::Vertex:
+      return py::dict("kind"_a = "vertex", "vertex"_a = s.vertex);
+    case dgpc::Source::Kind::Edge:
+      return py::dict("kind"_a = "edge", "edge"_a = py::make_tuple(s.edge_a, s.edge_b, s.t));
+    case dgpc::Source::Kind::Face:
+      break;
+  }
+  return py::dict("kind"_a = "face", "face"_a = s.face, "point"_a = vec3_array(s.point));
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_dgpc, m) {
+  m.doc() = "Discrete geodesic polar coordinates (Melvaer & Reimers 2012) on polygon meshes.";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const dgpc::InvalidInput& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  py::class_<dgpc::Mesh>(m, "Mesh", py::module_local(), R"(A polygon mesh with its adjacency, validated once and reused across queries.)")
+      .def(py::init(&make_mesh), "positions"_a, "face_offsets"_a, "face_vertices"_a, "strict"_a = false,
+           R"(positions (n,3) float32 or float64; face_offsets (F+1,) and face_vertices (corners,)
+int32 or int64 in Blender's layout (loop_start + loop_total, loops.vertex_index).
+strict=True refuses tolerated defects (non-manifold edges, bow-ties, flipped faces).
+Raises ValueError naming the face or vertex at fault.)")
+      .def_property_readonly("n_vertices", &dgpc::Mesh::n_vertices, "Number of vertices.")
+      .def_property_readonly("n_faces", &dgpc::Mesh::n_faces, "Number of faces.")
+      .def_property_readonly(
+          "defects",
+          [](const dgpc::Mesh& mesh) {
+            const dgpc::MeshDefects& d = mesh.defects();
+            return py::dict("nonmanifold_edges"_a = d.nonmanifold_edges, "split_vertices"_a = d.split_vertices,
+                            "flipped_faces"_a = d.flipped_faces, "orientation_cuts"_a = d.orientation_cuts);
+          },
+          "Counts of the defects found and handled: dict of nonmanifold_edges, split_vertices, flipped_faces, "
+          "orientation_cuts.");
+
+  py::class_<dgpc::PolarCoordinates>(m, "PolarCoordinates", py::module_local(), "Sparse result of one query.")
+      .def_property_readonly("vertices", [](const dgpc::PolarCoordinates& p) { return array_of(p.vertices); },
+                             "(k,) int32: reached vertices, sorted.")
+      .def_property_readonly("distance", [](const dgpc::PolarCoordinates& p) { return array_of(p.distance); },
+                             "(k,) float64: geodesic distance r per reached vertex.")
+      .def_property_readonly("angle", [](const dgpc::PolarCoordinates& p) { return array_of(p.angle); },
+                             "(k,) float64: polar angle theta in [0, 2*pi) per reached vertex.")
+      .def_property_readonly(
+          "frame",
+          [](const dgpc::PolarCoordinates& p) {
+            py::array_t<double> f({3, 3});
+            for (int k = 0; k < 3; ++k) {
+              f.mutable_at(0, k) = p.frame.e1[k];
+              f.mutable_at(1, k) = p.frame.e2[k];
+              f.mutable_at(2, k) = p.frame.normal[k];
+            }
+            return f;
+          },
+          "(3,3) float64: rows e1 (theta = 0), e2 (theta = pi/2), normal at the source.")
+      .def_property_readonly("source", [](const dgpc::PolarCoordinates& p) { return source_dict(p.resolved_source); },
+                             "The source after snapping, as a dict with 'kind'.")
+      .def_property_readonly("popped", [](const dgpc::PolarCoordinates& p) { return p.stats.popped; },
+                             "Heap pops that expanded a vertex.")
+      .def_property_readonly("step_ratio", [](const dgpc::PolarCoordinates& p) { return p.stats.step_ratio; },
+                             "popped / reached.");
+
+  py::class_<dgpc::GeodesicPolarSolver>(m, "Solver", py::module_local(), "Reusable solver: a query costs what it touches.")
+      .def(py::init<const dgpc::Mesh&>(), "mesh"_a, py::keep_alive<1, 2>(), "Solver over `mesh` (kept alive).")
+      .def(
+          "compute",
+          [](dgpc::GeodesicPolarSolver& solver, std::optional<int> vertex,
+             std::optional<std::tuple<int, int, double>> edge, std::optional<int> face, std::optional<Doubles> point,
+             std::optional<Doubles> direction, double max_distance, double eps, bool cover_faces) {
+            dgpc::GeodesicPolarOptions options;
+            options.max_distance = max_distance;
+            options.eps = eps;
+            options.cover_faces = cover_faces;
+            if (direction) options.direction = to_vec3(*direction, "direction");
+            const dgpc::Source source = make_source(vertex, edge, face, point);
+            py::gil_scoped_release release;
+            return solver.compute(source, options);
+          },
+          "vertex"_a = py::none(), "edge"_a = py::none(), "face"_a = py::none(), "point"_a = py::none(),
+          "direction"_a = py::none(), "max_distance"_a = dgpc::GeodesicPolarOptions{}.max_distance,
+          "eps"_a = dgpc::GeodesicPolarOptions{}.eps, "cover_faces"_a = dgpc::GeodesicPolarOptions{}.cover_faces,
+          R"(Geodesic polar coordinates around one source: vertex=K, edge=(a, b, t) for (1-t)*a + t*b,
+or face=F with point=(x, y, z) on it. direction=(x, y, z) puts theta = 0 along it (projected).
+Vertices beyond max_distance get values but are not expanded; cover_faces=True also completes
+every face reaching into the radius. Returns PolarCoordinates. Raises ValueError on bad input.)");
+
+  m.def(
+      "nearest_surface_point",
+      [](const dgpc::Mesh& mesh, const Doubles& point, double snap_tolerance) {
+        const glm::dvec3 q = to_vec3(point, "point");
+        dgpc::SurfacePoint s;
+        {
+          py::gil_scoped_release release;
+          s = dgpc::nearest_surface_point(mesh, q, snap_tolerance);
+        }
+        py::dict out = source_dict(s.source);
+        out["face"] = s.face;
+        out["point"] = vec3_array(s.point);
+        out["distance"] = s.distance;
+        return out;
+      },
+      "mesh"_a, "point"_a, "snap_tolerance"_a = 1e-6,
+      R"(Nearest point of the mesh surface to `point` (3,). Returns a dict: face, point (3,), distance,
+and the base point there: kind 'vertex' (vertex), 'edge' (edge=(a, b, t)) or 'face'.)");
+
+  m.def(
+      "decal_right",
+      [](const Doubles& up, const Doubles& normal) {
+        return vec3_array(dgpc::decal_right(to_vec3(up, "up"), to_vec3(normal, "normal")));
+      },
+      "up"_a, "normal"_a, "The decal's right direction up x normal, normalised. Raises ValueError if parallel.");
+
+  m.def(
+      "decal_uv",
+      [](const dgpc::Mesh& mesh, const dgpc::PolarCoordinates& polar, double size, double rotation) {
+        dgpc::DecalUV uv;
+        dgpc::FaceDistortion d;
+        const dgpc::DecalOptions options{size, rotation};
+        {
+          py::gil_scoped_release release;
+          uv = dgpc::decal_uv(mesh, polar, options);
+          d = dgpc::face_distortion(mesh, uv, polar, options);
+        }
+        py::array_t<double> coords({static_cast<py::ssize_t>(uv.uv.size()), py::ssize_t{2}});
+        for (size_t k = 0; k < uv.uv.size(); ++k) {
+          coords.mutable_at(k, 0) = uv.uv[k].x;
+          coords.mutable_at(k, 1) = uv.uv[k].y;
+        }
+        std::vector<std::uint8_t> folded(d.folded.begin(), d.folded.end());
+        return py::dict("faces"_a = array_of(uv.faces), "corners"_a = array_of(uv.corners), "uv"_a = coords,
+                        "sigma"_a = array_of(d.sigma), "folded"_a = array_of(folded).attr("astype")("bool"));
+      },
+      "mesh"_a, "polar"_a, "size"_a, "rotation"_a = 0.0,
+      R"(Decal texture coordinates uv = 0.5 + (r cos(theta - rotation), r sin(theta - rotation)) / size for
+every corner of each face whose vertices were all reached (theta = 0 must be the decal's right).
+Returns dict: faces (m,), corners (c,), uv (c,2), sigma (m,) = log(area 3D / area UV), folded (m,) bool.)");
+}

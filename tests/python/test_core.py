@@ -1,0 +1,110 @@
+"""The add-on's pure logic (dgpc_decal.core), without Blender."""
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import grid
+from dgpc_decal import core
+
+
+def arrays(mesh):
+    positions, offsets, corners = mesh
+    return core.MeshArrays(positions.astype(np.float32), offsets, corners)
+
+
+def test_planar_stamp_is_analytic(tri_grid):
+    a = arrays(tri_grid)
+    cache = core.MeshCache()
+    p = (1.05, 0.95, 0.0)
+    settings = core.StampSettings(size=0.8, up=(0.0, 1.0, 0.0))
+    r = core.stamp(cache, a, core.BasePoint(point=p), settings)
+    covered = np.any(r.corner_uv != np.float32(core.OUTSIDE_UV[0]), axis=1)
+    assert covered.sum() > 0
+    xy = a.positions[a.corner_vertices[covered], :2].astype(float)
+    np.testing.assert_allclose(r.corner_uv[covered], 0.5 + (xy - p[:2]) / 0.8, atol=1e-6)
+    # Every face that reaches into the decal square has all its corners.
+    for f in range(len(a.face_offsets) - 1):
+        c = slice(a.face_offsets[f], a.face_offsets[f + 1])
+        corner_xy = a.positions[a.corner_vertices[c], :2]
+        if np.any(np.all(np.abs(corner_xy - p[:2]) < 0.4, axis=1)):
+            assert covered[c].all(), f
+    # Flat: no distortion, so every face inside the decal is white.
+    inside = r.corner_color[:, 0] != np.float32(core.NEUTRAL[0])
+    np.testing.assert_allclose(r.corner_color[inside], 1.0)
+    assert r.max_abs_sigma < 1e-6 and r.folded_faces == 0
+
+
+def test_rotation_and_default_up(quad_grid):
+    a = arrays(quad_grid)
+    cache = core.MeshCache()
+    base = core.BasePoint(vertex=24)
+    plain = core.stamp(cache, a, base, core.StampSettings(size=1.0))  # normal +Z: up defaults to +Y
+    turned = core.stamp(cache, a, base, core.StampSettings(size=1.0, rotation=math.pi / 2))
+    covered = plain.corner_uv[:, 0] != np.float32(-1.0)
+    d = plain.corner_uv[covered] - 0.5
+    np.testing.assert_allclose(turned.corner_uv[covered] - 0.5, np.stack([d[:, 1], -d[:, 0]], axis=1), atol=1e-6)
+    np.testing.assert_array_equal(plain.vertex_distance[24], 0.0)
+    assert plain.source == {"kind": "vertex", "vertex": 24}
+
+
+def test_default_up():
+    np.testing.assert_array_equal(core.default_up([0, 0, 1]), [0, 1, 0])
+    np.testing.assert_array_equal(core.default_up([1, 0, 0]), [0, 0, 1])
+
+
+def test_distortion_colors():
+    sigma = np.array([0.0, 0.5, -1.0, 0.2, 3.0])
+    folded = np.array([False, False, False, True, False])
+    inside = np.array([True, True, True, True, False])
+    c = core.distortion_colors(sigma, folded, inside)
+    np.testing.assert_allclose(c[0], [1, 1, 1, 1])          # white at zero
+    np.testing.assert_allclose(c[1], [0.5, 0.5, 1, 1])      # stretch: blue, scaled by max |sigma| = 1
+    np.testing.assert_allclose(c[2], [1, 0, 0, 1])          # compression: red, full
+    np.testing.assert_allclose(c[3], core.FOLDED)           # folded: black
+    np.testing.assert_allclose(c[4], core.NEUTRAL)          # outside the decal: neutral
+
+
+def test_cache_reuses_the_mesh(tri_grid):
+    a = arrays(tri_grid)
+    cache = core.MeshCache()
+    m1, _ = cache.get(a)
+    m2, _ = cache.get(core.MeshArrays(a.positions.copy(), a.face_offsets.copy(), a.corner_vertices.copy()))
+    assert m1 is m2
+    moved = a.positions.copy()
+    moved[3, 2] += 1
+    m3, _ = cache.get(core.MeshArrays(moved, a.face_offsets, a.corner_vertices))
+    assert m3 is not m1
+
+
+def test_blender_layout():
+    a = core.MeshArrays.from_blender_layout(np.zeros((4, 3)), [0, 3], [3, 3], [0, 1, 2, 0, 2, 3])
+    np.testing.assert_array_equal(a.face_offsets, [0, 3, 6])
+    with pytest.raises(ValueError, match="not stored contiguously"):
+        core.MeshArrays.from_blender_layout(np.zeros((4, 3)), [3, 0], [3, 3], [0, 1, 2, 0, 2, 3])
+
+
+def test_errors(tri_grid):
+    a = arrays(tri_grid)
+    cache = core.MeshCache()
+    with pytest.raises(ValueError, match="decal size must be a positive number"):
+        core.stamp(cache, a, core.BasePoint(vertex=0), core.StampSettings(size=0.0))
+    with pytest.raises(ValueError, match="no base point"):
+        core.stamp(cache, a, core.BasePoint(), core.StampSettings(size=1.0))
+    with pytest.raises(ValueError, match="vertex 81 is out of range"):
+        core.stamp(cache, a, core.BasePoint(vertex=81), core.StampSettings(size=1.0))
+    empty = core.MeshArrays(np.zeros((0, 3), np.float32), np.zeros(1, np.int32), np.zeros(0, np.int32))
+    with pytest.raises(ValueError, match="the mesh has no faces"):
+        core.stamp(cache, empty, core.BasePoint(vertex=0), core.StampSettings(size=1.0))
+    with pytest.raises(ValueError, match="up direction is zero or parallel"):
+        core.stamp(cache, a, core.BasePoint(vertex=40), core.StampSettings(size=1.0, up=(0, 0, 1)))
+    bad = core.MeshArrays(a.positions, a.face_offsets, np.where(a.corner_vertices == 5, 500, a.corner_vertices))
+    with pytest.raises(ValueError, match="uses vertex 500, out of range"):
+        core.stamp(cache, bad, core.BasePoint(vertex=0), core.StampSettings(size=1.0))
+
+
+def test_defect_description():
+    assert core.describe_defects({"nonmanifold_edges": 0, "split_vertices": 0}) is None
+    text = core.describe_defects({"nonmanifold_edges": 2, "flipped_faces": 1, "split_vertices": 0})
+    assert "2 non-manifold edges" in text and "1 flipped faces" in text

@@ -1,0 +1,207 @@
+"""The pybind11 module: same results as the C++ core, numpy in and out, and a
+ValueError for every kind of bad input."""
+
+import math
+import os
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import _dgpc
+from conftest import grid
+
+
+def write_obj(path, positions, offsets, corners):
+    with open(path, "w") as f:
+        for p in positions:
+            f.write("v %.17g %.17g %.17g\n" % tuple(p))
+        for a, b in zip(offsets[:-1], offsets[1:]):
+            f.write("f " + " ".join(str(v + 1) for v in corners[a:b]) + "\n")
+
+
+def test_results_equal_the_cpp_core(tmp_path, tri_grid):
+    positions, offsets, corners = tri_grid
+    positions = positions + np.random.default_rng(3).uniform(-0.05, 0.05, positions.shape) * [1, 1, 1]
+    obj = tmp_path / "mesh.obj"
+    write_obj(obj, positions, offsets, corners)
+    cli = os.environ["DGPC_CLI"]
+    out = subprocess.run([cli, "polar", str(obj), "--vertex", "40", "--radius", "1.5"],
+                         check=True, capture_output=True, text=True).stdout
+    rows = np.array([[float(x) for x in line.split("\t")] for line in out.splitlines()])
+    mesh = _dgpc.Mesh(positions, offsets, corners)
+    result = _dgpc.Solver(mesh).compute(vertex=40, max_distance=1.5)
+    np.testing.assert_array_equal(result.vertices, rows[:, 0].astype(int))
+    np.testing.assert_array_equal(result.distance, rows[:, 1])  # 17 digits round-trip exactly
+    np.testing.assert_array_equal(result.angle, rows[:, 2])
+
+
+def test_planar_grid_is_euclidean(quad_grid):
+    positions, offsets, corners = quad_grid
+    mesh = _dgpc.Mesh(positions, offsets, corners)
+    result = _dgpc.Solver(mesh).compute(vertex=24, direction=(1.0, 0.0, 0.0))
+    d = positions[result.vertices] - positions[24]
+    np.testing.assert_allclose(result.distance, np.hypot(d[:, 0], d[:, 1]), atol=1e-12)
+    expected = np.mod(np.arctan2(d[:, 1], d[:, 0]), 2 * math.pi)
+    err = np.abs(np.remainder(result.angle - expected + math.pi, 2 * math.pi) - math.pi)
+    assert np.all(err[result.distance > 0] < 1e-12)
+    np.testing.assert_allclose(result.frame, np.eye(3), atol=1e-15)
+    assert result.source == {"kind": "vertex", "vertex": 24}
+
+
+def test_float32_positions_and_int64_indices():
+    p64, offsets, corners = grid(5, 5, 0.3)
+    p32 = p64.astype(np.float32)
+    a = _dgpc.Solver(_dgpc.Mesh(p32, offsets, corners)).compute(vertex=14)
+    b = _dgpc.Solver(_dgpc.Mesh(p32.astype(np.float64), offsets.astype(np.int64), corners.astype(np.int64))).compute(vertex=14)
+    np.testing.assert_array_equal(a.distance, b.distance)
+    np.testing.assert_array_equal(a.angle, b.angle)
+
+
+def test_edge_and_face_sources_and_nearest_point(tri_grid):
+    positions, offsets, corners = tri_grid
+    mesh = _dgpc.Mesh(positions, offsets, corners)
+    solver = _dgpc.Solver(mesh)
+    on_edge = solver.compute(edge=(40, 41, 0.5))
+    assert on_edge.source["kind"] == "edge"
+    hit = _dgpc.nearest_surface_point(mesh, np.array([1.1, 0.9, 2.0]))
+    assert hit["kind"] == "face" and hit["distance"] == pytest.approx(2.0)
+    np.testing.assert_allclose(hit["point"], [1.1, 0.9, 0.0], atol=1e-15)
+    on_face = solver.compute(face=hit["face"], point=hit["point"])
+    d = positions[on_face.vertices] - hit["point"]
+    np.testing.assert_allclose(on_face.distance, np.hypot(d[:, 0], d[:, 1]), atol=1e-12)
+    snapped = _dgpc.nearest_surface_point(mesh, np.array([0.5, 0.5, 1.0]))
+    assert snapped["kind"] == "vertex" and snapped["vertex"] == 2 * 9 + 2
+
+
+def test_decal_uv_matches_the_formula(quad_grid):
+    positions, offsets, corners = quad_grid
+    mesh = _dgpc.Mesh(positions, offsets, corners)
+    right = _dgpc.decal_right([0, 1, 0], [0, 0, 1])
+    np.testing.assert_allclose(right, [1, 0, 0])
+    p = np.array([1.3, 1.7, 0.0])
+    hit = _dgpc.nearest_surface_point(mesh, p)
+    polar = _dgpc.Solver(mesh).compute(face=hit["face"], point=hit["point"], direction=right, max_distance=5.0)
+    decal = _dgpc.decal_uv(mesh, polar, 2.0, 0.0)
+    d = positions[corners[decal["corners"]]] - p
+    np.testing.assert_allclose(decal["uv"], 0.5 + d[:, :2] / 2.0, atol=1e-12)
+    np.testing.assert_allclose(decal["sigma"], 0.0, atol=1e-12)
+    assert decal["folded"].dtype == bool and not decal["folded"].any()
+
+
+def test_threads_share_a_mesh():
+    positions, offsets, corners = grid(60, 60, 0.1)
+    mesh = _dgpc.Mesh(positions, offsets, corners)
+    expected = _dgpc.Solver(mesh).compute(vertex=1830).distance
+    results = [None] * 4
+
+    def work(k):
+        results[k] = _dgpc.Solver(mesh).compute(vertex=1830).distance
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for r in results:
+        np.testing.assert_array_equal(r, expected)
+
+
+# === Every ValueError, with the core's message.
+
+def test_positions_must_be_float(tri_grid):
+    positions, offsets, corners = tri_grid
+    with pytest.raises(ValueError, match="positions must be float32 or float64"):
+        _dgpc.Mesh(positions.astype(np.int32), offsets, corners)
+
+
+def test_positions_shape(tri_grid):
+    positions, offsets, corners = tri_grid
+    with pytest.raises(ValueError, match=r"positions must have shape \(n, 3\)"):
+        _dgpc.Mesh(positions[:, :2].copy(), offsets, corners)
+
+
+def test_float_indices_are_refused(tri_grid):
+    positions, offsets, corners = tri_grid
+    with pytest.raises(ValueError, match="face_vertices must be an int32 or int64 array, got dtype float64"):
+        _dgpc.Mesh(positions, offsets, corners.astype(np.float64))
+    with pytest.raises(ValueError, match="face_offsets must be an int32 or int64 array"):
+        _dgpc.Mesh(positions, offsets.astype(np.float32), corners)
+
+
+def test_indices_beyond_32_bits(tri_grid):
+    positions, offsets, corners = tri_grid
+    big = corners.astype(np.int64)
+    big[5] = 2**40
+    with pytest.raises(ValueError, match=r"face_vertices\[5\] = 1099511627776 does not fit in 32 bits"):
+        _dgpc.Mesh(positions, offsets, big)
+
+
+def test_mesh_validation_message(tri_grid):
+    positions, offsets, corners = tri_grid
+    bad = corners.copy()
+    bad[7] = len(positions)
+    with pytest.raises(ValueError, match="face 2 uses vertex 81, out of range for 81 vertices"):
+        _dgpc.Mesh(positions, offsets, bad)
+
+
+def test_strict_mode_refuses_defects(tri_grid):
+    positions, offsets, corners = tri_grid
+    flipped = corners.copy()
+    flipped[[30, 31]] = flipped[[31, 30]]
+    assert _dgpc.Mesh(positions, offsets, flipped).defects["flipped_faces"] == 1
+    with pytest.raises(ValueError, match="is oriented against face"):
+        _dgpc.Mesh(positions, offsets, flipped, strict=True)
+
+
+def test_source_must_be_given_once(tri_grid):
+    solver = _dgpc.Solver(_dgpc.Mesh(*tri_grid))
+    with pytest.raises(ValueError, match="give exactly one of"):
+        solver.compute()
+    with pytest.raises(ValueError, match="give exactly one of"):
+        solver.compute(vertex=1, edge=(1, 2, 0.5))
+    with pytest.raises(ValueError, match=r"a face source needs point="):
+        solver.compute(face=0)
+
+
+def test_source_errors_from_the_core(tri_grid):
+    solver = _dgpc.Solver(_dgpc.Mesh(*tri_grid))
+    with pytest.raises(ValueError, match="source vertex 81 is out of range"):
+        solver.compute(vertex=81)
+    with pytest.raises(ValueError, match="share no edge"):
+        solver.compute(edge=(0, 80, 0.5))
+    with pytest.raises(ValueError, match="outside face 0"):
+        solver.compute(face=0, point=(0.0001, 0.2, 0.0))
+    with pytest.raises(ValueError, match="point must have 3 components"):
+        solver.compute(face=0, point=(0.2, 0.1))
+
+
+def test_option_errors(tri_grid):
+    solver = _dgpc.Solver(_dgpc.Mesh(*tri_grid))
+    with pytest.raises(ValueError, match="max_distance must be > 0"):
+        solver.compute(vertex=0, max_distance=0.0)
+    with pytest.raises(ValueError, match="eps must be finite and >= 0"):
+        solver.compute(vertex=0, eps=-1.0)
+    with pytest.raises(ValueError, match="parallel to the surface normal"):
+        solver.compute(vertex=40, direction=(0, 0, 1))
+
+
+def test_decal_errors(tri_grid):
+    mesh = _dgpc.Mesh(*tri_grid)
+    polar = _dgpc.Solver(mesh).compute(vertex=40)
+    with pytest.raises(ValueError, match="decal size must be finite and > 0"):
+        _dgpc.decal_uv(mesh, polar, 0.0)
+    with pytest.raises(ValueError, match="up direction is zero or parallel"):
+        _dgpc.decal_right([0, 0, 1], [0, 0, 1])
+    empty = _dgpc.Mesh(np.zeros((3, 3)), np.zeros(1, np.int32), np.zeros(0, np.int32))
+    with pytest.raises(ValueError, match="the mesh has no faces"):
+        _dgpc.nearest_surface_point(empty, np.zeros(3))
+    with pytest.raises(ValueError, match="query point is not finite"):
+        _dgpc.nearest_surface_point(mesh, np.array([np.nan, 0, 0]))
+
+
+def test_docstrings_at_every_def():
+    for obj in (_dgpc.Mesh, _dgpc.Mesh.__init__, _dgpc.Solver.compute, _dgpc.nearest_surface_point,
+                _dgpc.decal_uv, _dgpc.decal_right, _dgpc.PolarCoordinates.distance):
+        assert obj.__doc__ and len(obj.__doc__) > 20
