@@ -28,3 +28,15 @@ if(DGPC_BUILD_PYTHON)
   set_tests_properties(pytest PROPERTIES ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_BINARY_DIR}/addon;DGPC_CLI=$<TARGET_FILE:dgpc_cli>")
 endif()
+
+if(DGPC_BUILD_PYTHON)
+  # The add-on in background Blender: Debian's Blender 3.4 and PyPI's bpy 4.x
+  # (the project's .venv, made by scripts/setup.sh). Both exit with pytest's code.
+  set(DGPC_BLENDER "/usr/bin/blender" CACHE FILEPATH "Debian's Blender 3.x")
+  set(DGPC_BPY_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python with the bpy 4.x module")
+  add_test(NAME blender_3x
+    COMMAND ${DGPC_BLENDER} -b --factory-startup --python-exit-code 1 --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/run.py)
+  add_test(NAME blender_bpy4x COMMAND ${DGPC_BPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/blender/run.py)
+  set_tests_properties(blender_3x blender_bpy4x PROPERTIES ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon"
+    TIMEOUT 600)
+endif()

@@ -1,0 +1,84 @@
+"""Blender mesh I/O with contiguous numpy buffers (foreach_get / foreach_set).
+
+The only module that reads or writes mesh data. Nothing here replaces a UV
+layer or attribute other than the ones named by the caller.
+"""
+
+import numpy as np
+
+from . import core
+
+
+def read_arrays(mesh) -> core.MeshArrays:
+    """Positions (float32), face offsets and corner vertices of an Object-Mode mesh."""
+    n, n_faces, n_corners = len(mesh.vertices), len(mesh.polygons), len(mesh.loops)
+    co = np.empty(n * 3, dtype=np.float32)
+    mesh.vertices.foreach_get("co", co)
+    loop_start = np.empty(n_faces, dtype=np.int32)
+    mesh.polygons.foreach_get("loop_start", loop_start)
+    loop_total = np.empty(n_faces, dtype=np.int32)
+    mesh.polygons.foreach_get("loop_total", loop_total)
+    corner_vertices = np.empty(n_corners, dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", corner_vertices)
+    return core.MeshArrays.from_blender_layout(co.reshape(n, 3), loop_start, loop_total, corner_vertices)
+
+
+def selected_vertices(mesh) -> np.ndarray:
+    """Indices of the selected vertices (Object-Mode data)."""
+    sel = np.empty(len(mesh.vertices), dtype=bool)
+    mesh.vertices.foreach_get("select", sel)
+    return np.flatnonzero(sel)
+
+
+def write_uv(mesh, name: str, uv: np.ndarray, make_active: bool = False) -> None:
+    """Write per-corner UVs into the UV layer `name`, creating it if needed.
+    The active and active-render UV maps stay as they were unless `make_active`."""
+    layers = mesh.uv_layers
+    previous_active = layers.active.name if layers.active else None
+    previous_render = next((l.name for l in layers if l.active_render), None)
+    layer = layers.get(name)
+    if layer is None:
+        if name in mesh.attributes:
+            raise ValueError(f"'{name}' is already a non-UV attribute of the mesh; choose another UV layer name")
+        layer = layers.new(name=name, do_init=False)
+        if layer is None:
+            raise ValueError(f"cannot add UV layer '{name}': the mesh already has the maximum number of UV maps")
+    layer.data.foreach_set("uv", np.ascontiguousarray(uv, dtype=np.float32).ravel())
+    if make_active:
+        layers.active = layer
+        layer.active_render = True
+        return
+    # A new layer may have become active (it does when it is the first one): undo that.
+    if previous_active is not None:
+        layers.active = layers[previous_active]
+    if previous_render is not None:
+        layers[previous_render].active_render = True
+
+
+def _own_attribute(mesh, name: str, data_type: str, domain: str):
+    """The attribute `name` of this type and domain, created if absent. An attribute
+    of that name with another type or domain belongs to the user: refuse."""
+    attr = mesh.attributes.get(name)
+    if attr is None:
+        return mesh.attributes.new(name=name, type=data_type, domain=domain)
+    if attr.data_type != data_type or attr.domain != domain:
+        raise ValueError(
+            f"attribute '{name}' already exists as {attr.data_type} on {attr.domain}; "
+            "choose another UV layer name to stamp"
+        )
+    return attr
+
+
+def write_corner_colors(mesh, name: str, colors: np.ndarray, show: bool = True) -> None:
+    """Per-corner float colours in attribute `name`; `show` makes it the displayed colour
+    attribute (Solid shading > Attribute)."""
+    attr = _own_attribute(mesh, name, "FLOAT_COLOR", "CORNER")
+    attr.data.foreach_set("color", np.ascontiguousarray(colors, dtype=np.float32).ravel())
+    if show:
+        # Blender 3.2+ and 4.x alike: the colour attribute that Solid > Attribute shows.
+        mesh.color_attributes.active_color = mesh.color_attributes[name]
+
+
+def write_point_floats(mesh, name: str, values: np.ndarray) -> None:
+    attr = _own_attribute(mesh, name, "FLOAT", "POINT")
+    attr.data.foreach_set("value", np.ascontiguousarray(values, dtype=np.float32))

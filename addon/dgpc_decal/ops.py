@@ -1,0 +1,48 @@
+"""DGPC_OT_stamp_decal: settings -> stamping.stamp_object -> report."""
+
+import bpy
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, StringProperty
+
+from . import core
+from .props import BASE_ITEMS
+
+
+class DGPC_OT_stamp_decal(bpy.types.Operator):
+    """Stamp a decal UV layer around the 3D cursor or the selected vertex"""
+
+    bl_idname = "dgpc.stamp_decal"
+    bl_label = "Stamp Decal"
+    bl_options = {"REGISTER", "UNDO"}
+
+    size: FloatProperty(name="Size", default=0.5, min=1e-6, soft_max=10.0, unit="LENGTH")
+    rotation: FloatProperty(name="Rotation", default=0.0, subtype="ANGLE")
+    uv_layer: StringProperty(name="UV Layer", default="Decal")
+    write_colors: BoolProperty(name="Distortion Colors", default=True)
+    eps: FloatProperty(name="Eps", default=1e-12, min=0.0, max=1e-3, precision=12)
+    margin: FloatProperty(name="Margin", default=0.05, min=0.0, max=2.0)
+    base: EnumProperty(name="Base Point", items=BASE_ITEMS, default="AUTO")
+    make_active: BoolProperty(name="Make Active UV Map", default=False,
+                              description="Also make the decal layer the active and render UV map")
+
+    def invoke(self, context, event):
+        settings = context.scene.dgpc
+        for key in ("size", "rotation", "uv_layer", "write_colors", "eps", "margin", "base"):
+            setattr(self, key, getattr(settings, key))
+        return self.execute(context)
+
+    def execute(self, context):
+        from . import stamping
+
+        request = stamping.StampRequest(
+            settings=core.StampSettings(size=self.size, rotation=self.rotation, up=stamping.view_up(context),
+                                        eps=self.eps, margin=self.margin),
+            uv_layer=self.uv_layer, base=self.base, write_colors=self.write_colors, make_active=self.make_active)
+        try:
+            report = stamping.stamp_object(context.active_object, request, context)
+        except (ValueError, ImportError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        for warning in report.warnings:
+            self.report({"WARNING"}, warning)
+        self.report({"INFO"}, f"decal on {report.covered_faces} faces, max |sigma| {report.max_abs_sigma:.3f}")
+        return {"FINISHED"}

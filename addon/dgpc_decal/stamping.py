@@ -1,0 +1,133 @@
+"""One stamp on a Blender object: mode handling, base point, transforms, writes.
+
+Shared by the operator and the background scripts. Raises ValueError with a
+message fit for the user; mesh data is only touched after everything that can
+fail without side effects has succeeded.
+"""
+
+from dataclasses import dataclass
+
+import bpy
+import numpy as np
+from mathutils import Matrix, Vector
+
+from . import bl_mesh, core
+
+CACHE = core.MeshCache()
+
+
+@dataclass(frozen=True)
+class StampRequest:
+    settings: core.StampSettings    # size in world units; up in world space (or None)
+    uv_layer: str = "Decal"
+    base: str = "AUTO"              # 'AUTO', 'CURSOR', 'VERTEX', 'POINT'
+    point: tuple | None = None      # world-space point for base 'POINT'
+    vertex: int | None = None       # vertex index for base 'VERTEX' (None: the selected one)
+    write_colors: bool = True
+    make_active: bool = False
+
+
+@dataclass
+class StampReport:
+    warnings: list
+    covered_faces: int
+    max_abs_sigma: float
+    folded_faces: int
+    source: dict
+
+
+def attribute_names(uv_layer: str) -> tuple:
+    return f"{uv_layer}_distortion", f"{uv_layer}_distance", f"{uv_layer}_angle"
+
+
+def _edit_mode_vertex(obj):
+    """The active vertex in Edit Mode, else the lowest selected one, else None."""
+    import bmesh
+
+    bm = bmesh.from_edit_mesh(obj.data)
+    active = bm.select_history.active
+    if isinstance(active, bmesh.types.BMVert):
+        return active.index
+    for v in bm.verts:
+        if v.select:
+            return v.index
+    return None
+
+
+def stamp_object(obj, request: StampRequest, context=None) -> StampReport:
+    context = context or bpy.context
+    if obj is None or obj.type != "MESH":
+        raise ValueError("no active mesh object")
+    if not request.uv_layer:
+        raise ValueError("the UV layer name is empty")
+    was_edit = obj.mode == "EDIT"
+    vertex = request.vertex
+    if was_edit:
+        if vertex is None:
+            vertex = _edit_mode_vertex(obj)
+        # Edit-Mode data lives in BMesh; one switch writes it back to the mesh
+        # (Blender needs that anyway before mesh arrays can be read or written).
+        bpy.ops.object.mode_set(mode="OBJECT")
+    try:
+        return _stamp(obj, request, vertex, was_edit, context)
+    finally:
+        if was_edit:
+            bpy.ops.object.mode_set(mode="EDIT")
+
+
+def _stamp(obj, request, vertex, was_edit, context) -> StampReport:
+    mesh = obj.data
+    if len(mesh.polygons) == 0:
+        raise ValueError(f"mesh '{mesh.name}' is empty: it has no faces")
+    arrays = bl_mesh.read_arrays(mesh)
+
+    world = obj.matrix_world
+    to_object = world.inverted_safe()
+    base = request.base
+    if base == "AUTO":
+        base = "VERTEX" if (vertex is not None or (was_edit and request.vertex is not None)) else "CURSOR"
+    if base == "VERTEX":
+        if vertex is None:
+            selected = bl_mesh.selected_vertices(mesh)
+            if len(selected) == 0:
+                raise ValueError("no vertex is selected")
+            vertex = int(selected[0])
+        where = core.BasePoint(vertex=int(vertex))
+    elif base == "CURSOR":
+        where = core.BasePoint(point=tuple(to_object @ context.scene.cursor.location))
+    elif base == "POINT":
+        where = core.BasePoint(point=tuple(to_object @ Vector(request.point)))
+    else:
+        raise ValueError(f"unknown base point mode '{base}'")
+
+    # World size and up into object space (uniform scale assumed for the size).
+    s = request.settings
+    scale = float(np.cbrt(abs(world.to_3x3().determinant()))) or 1.0
+    up = None if s.up is None else tuple((to_object.to_3x3() @ Vector(s.up)))
+    settings = core.StampSettings(size=s.size / scale, rotation=s.rotation, up=up, eps=s.eps, margin=s.margin,
+                                  strict=s.strict)
+    result = core.stamp(CACHE, arrays, where, settings, with_colors=request.write_colors)
+
+    color_name, distance_name, angle_name = attribute_names(request.uv_layer)
+    bl_mesh.write_uv(mesh, request.uv_layer, result.corner_uv, make_active=request.make_active)
+    if request.write_colors:
+        bl_mesh.write_corner_colors(mesh, color_name, result.corner_color)
+    bl_mesh.write_point_floats(mesh, distance_name, result.vertex_distance * scale)
+    bl_mesh.write_point_floats(mesh, angle_name, result.vertex_angle)
+    mesh.update()
+
+    warnings = []
+    defects = core.describe_defects(result.defects)
+    if defects:
+        warnings.append(defects)
+    if result.folded_faces:
+        warnings.append(f"{result.folded_faces} faces fold over inside the decal (shown black)")
+    return StampReport(warnings, result.covered_faces, result.max_abs_sigma, result.folded_faces, result.source)
+
+
+def view_up(context):
+    """World-space up of the 3D view the operator runs in, or None outside one."""
+    region = getattr(context, "region_data", None)
+    if region is None:
+        return None
+    return tuple(region.view_rotation @ Vector((0.0, 1.0, 0.0)))
