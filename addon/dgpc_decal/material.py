@@ -1,0 +1,64 @@
+"""Decal materials: an image read through the decal UV layer, clipped outside
+[0, 1], mixed over the object's existing surface shader by the image's alpha.
+
+Node types and sockets used here are the same in Blender 3.4 and 4.x
+(UV Map, Image Texture with CLIP, Principled 'Base Color', Mix Shader).
+"""
+
+import bpy
+
+
+def _output_node(tree):
+    outputs = [n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial"]
+    active = [n for n in outputs if n.is_active_output]
+    return (active or outputs or [None])[0]
+
+
+def add_decal_layer(obj, image, uv_layer: str) -> list:
+    """Mix `image` (a bpy.types.Image) over every material of `obj`, read through
+    `uv_layer`. A material without nodes gets them; an object without material gets
+    one. Re-stamping the same layer reuses its nodes. Returns the materials touched."""
+    if not obj.material_slots:
+        obj.data.materials.append(bpy.data.materials.new(f"{obj.name} Base"))
+    touched = []
+    for slot in obj.material_slots:
+        mat = slot.material
+        if mat is None:
+            mat = slot.material = bpy.data.materials.new(f"{obj.name} Base")
+        if not mat.use_nodes:
+            mat.use_nodes = True
+        tree = mat.node_tree
+        prefix = f"DGPC {uv_layer} "
+        tex = tree.nodes.get(prefix + "Image")
+        if tex is not None:  # this layer's decal already mixes here: swap the image
+            tex.image = image
+            touched.append(mat)
+            continue
+        output = _output_node(tree)
+        if output is None:
+            output = tree.nodes.new("ShaderNodeOutputMaterial")
+        below = output.inputs["Surface"].links[0].from_socket if output.inputs["Surface"].is_linked else None
+
+        uv = tree.nodes.new("ShaderNodeUVMap")
+        uv.name = prefix + "UV"
+        uv.uv_map = uv_layer
+        tex = tree.nodes.new("ShaderNodeTexImage")
+        tex.name = prefix + "Image"
+        tex.image = image
+        tex.extension = "CLIP"  # transparent outside [0, 1]: the image does not repeat
+        decal = tree.nodes.new("ShaderNodeBsdfPrincipled")
+        decal.name = prefix + "Shader"
+        mix = tree.nodes.new("ShaderNodeMixShader")
+        mix.name = prefix + "Mix"
+        tree.links.new(uv.outputs["UV"], tex.inputs["Vector"])
+        tree.links.new(tex.outputs["Color"], decal.inputs["Base Color"])
+        tree.links.new(tex.outputs["Alpha"], mix.inputs[0])
+        if below is not None:
+            tree.links.new(below, mix.inputs[1])
+        tree.links.new(decal.outputs[0], mix.inputs[2])
+        tree.links.new(mix.outputs[0], output.inputs["Surface"])
+        x, y = output.location
+        for k, node in enumerate((uv, tex, decal, mix)):
+            node.location = (x - 900 + 220 * k, y - 300)
+        touched.append(mat)
+    return touched
