@@ -5,6 +5,7 @@ add_library(dgpc STATIC
   src/local_map.cpp
   src/geodesic_polar.cpp
   src/graph_distance.cpp
+  src/fan_cache.cpp
   src/sources.cpp
   src/uv.cpp
   src/nearest.cpp

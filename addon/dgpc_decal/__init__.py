@@ -37,4 +37,4 @@ def unregister():
     del bpy.types.Scene.dgpc
     for cls in reversed(_classes or ()):
         bpy.utils.unregister_class(cls)
-    stamping.CACHE = type(stamping.CACHE)()  # drop cached native meshes
+    stamping.CACHE.clear()  # drop cached native meshes

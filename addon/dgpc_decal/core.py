@@ -88,6 +88,9 @@ class MeshCache:
         self.capacity = capacity
         self._entries: dict[bytes, tuple] = {}
 
+    def clear(self):
+        self._entries.clear()
+
     def get(self, arrays: MeshArrays, strict: bool = False):
         key = arrays.signature() + bytes([strict])
         entry = self._entries.pop(key, None)

@@ -51,7 +51,7 @@ struct GeodesicPolarSolver::Geometry {
   double x_i, y_i;
 };
 
-GeodesicPolarSolver::GeodesicPolarSolver(const Mesh& mesh) : mesh_(mesh), nodes_(mesh.n_nodes()) {
+GeodesicPolarSolver::GeodesicPolarSolver(const Mesh& mesh) : mesh_(mesh), nodes_(mesh.n_nodes()), fans_(mesh) {
   heap_.resize(mesh.n_nodes());
 }
 
@@ -82,9 +82,7 @@ void GeodesicPolarSolver::accept(int i, double r, double theta, int pa, int pb) 
   if (n.state == kUntouched) {
     touched_.push_back(i);
     n.state = kReached;
-    // Newly reached: it will be popped soon, so start loading its triangles now.
-    const char* ring = reinterpret_cast<const char*>(mesh_.node_triangles_begin(i));
-    for (int line = 0; line < 4; ++line) __builtin_prefetch(ring + 64 * line);
+    fans_.prefetch(i);  // newly reached: it will be popped soon
   }
   // Re-expand only on a real change of r; a same-parent refresh with equal r
   // just takes the refreshed theta.
@@ -192,15 +190,16 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
   while (!heap_.empty()) {
     const int j = heap_.pop();
     ++popped_;
-    const Mesh::FanTriangle* tb = mesh_.node_triangles_begin(j);
-    const Mesh::FanTriangle* te = mesh_.node_triangles_end(j);
+    const detail::FanCache::Span fan = fans_.get(j);
+    const detail::FanTriangle* const tb = fan.tri_begin;
+    const detail::FanTriangle* const te = fan.tri_end;
     // Bound by memory latency on large meshes: issue the node loads at once.
-    for (const Mesh::FanTriangle* t = tb; t < te; ++t) __builtin_prefetch(&nodes_[t->next]);
+    for (const detail::FanTriangle* t = tb; t < te; ++t) __builtin_prefetch(&nodes_[t->next]);
     // Updating j's own parents from j is circular: where the values are
     // consistent the update reproduces (or mirrors away) the parent's value, so
     // it cannot improve it. Skipping these saves about a third of the work.
     const int pa = nodes_[j].parent_a, pb = nodes_[j].parent_b;
-    for (const Mesh::FanTriangle* t = tb; t < te; ++t) {
+    for (const detail::FanTriangle* t = tb; t < te; ++t) {
       // Triangle (j, next, prev): each other vertex from the edge at j opposite it.
       const double x = 0.5 * (t->to_next * t->to_next + t->to_prev * t->to_prev - t->next_prev * t->next_prev);
       if (t->next != pa && t->next != pb)
@@ -213,9 +212,8 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
     // Polygons (Section 4.2): every other vertex i from the face edges at j on
     // i's one-ring boundary, i.e. those that do not touch i. Lengths across the
     // face are chords.
-    const int* const pe = mesh_.node_polygons_end(j);
     const glm::dvec3& pj = mesh_.node_position(j);
-    for (const int* r = mesh_.node_polygons_begin(j); r < pe; r += 1 + *r) {
+    for (const int* r = fan.poly_begin; r < fan.poly_end; r += 1 + *r) {
       const int m = *r;
       const int* others = r + 1;
       const int next = others[0], prev = others[m - 1];

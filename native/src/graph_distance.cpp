@@ -10,7 +10,8 @@
 
 namespace dgpc {
 
-GraphDistanceSolver::GraphDistanceSolver(const Mesh& mesh) : mesh_(mesh), distance_(mesh.n_nodes(), kInfinity) {
+GraphDistanceSolver::GraphDistanceSolver(const Mesh& mesh)
+    : mesh_(mesh), distance_(mesh.n_nodes(), kInfinity), fans_(mesh) {
   heap_.resize(mesh.n_nodes());
 }
 
@@ -40,12 +41,13 @@ GraphDistances GraphDistanceSolver::compute(int source_vertex, double max_distan
         if (candidate < max_distance) heap_.push_or_decrease(i, candidate);
       }
     };
-    for (const Mesh::FanTriangle* t = m.node_triangles_begin(j); t < m.node_triangles_end(j); ++t) {
+    const detail::FanCache::Span fan = fans_.get(j);
+    for (const detail::FanTriangle* t = fan.tri_begin; t < fan.tri_end; ++t) {
       relax(t->next, uj + t->to_next);
       relax(t->prev, uj + t->to_prev);
     }
     // Polygons: their two face edges at j.
-    for (const int* r = m.node_polygons_begin(j); r < m.node_polygons_end(j); r += 1 + *r)
+    for (const int* r = fan.poly_begin; r < fan.poly_end; r += 1 + *r)
       for (const int i : {r[1], r[*r]}) relax(i, uj + glm::length(m.node_position(i) - pj));
   }
 

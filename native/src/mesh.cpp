@@ -46,7 +46,7 @@ Mesh::Mesh(std::vector<glm::dvec3> positions, std::vector<int> face_offsets,
   match_edges(options);
   orient_pieces(options);
   build_fans(options);
-  build_rings();
+  measure_nodes();
 }
 
 glm::dvec3 Mesh::face_normal(int f) const {
@@ -97,11 +97,20 @@ void Mesh::validate_input() const {
         throw InvalidInput("face " + std::to_string(f) + " uses vertex " + std::to_string(v) +
                            ", out of range for " + std::to_string(n) + " vertices");
     }
-    seen.assign(face_vertices_.begin() + face_offsets_[f], face_vertices_.begin() + face_offsets_[f + 1]);
-    std::sort(seen.begin(), seen.end());
-    const auto dup = std::adjacent_find(seen.begin(), seen.end());
-    if (dup != seen.end())
-      throw InvalidInput("face " + std::to_string(f) + " repeats vertex " + std::to_string(*dup));
+    const int* fv = face_vertices_.data() + face_offsets_[f];
+    const int size = face_offsets_[f + 1] - face_offsets_[f];
+    int repeated = -1;
+    if (size <= 8) {  // the common case: compare pairs, no allocation
+      for (int a = 0; a < size && repeated < 0; ++a)
+        for (int b = a + 1; b < size; ++b)
+          if (fv[a] == fv[b]) repeated = fv[a];
+    } else {
+      seen.assign(fv, fv + size);
+      std::sort(seen.begin(), seen.end());
+      const auto dup = std::adjacent_find(seen.begin(), seen.end());
+      if (dup != seen.end()) repeated = *dup;
+    }
+    if (repeated >= 0) throw InvalidInput("face " + std::to_string(f) + " repeats vertex " + std::to_string(repeated));
   }
 }
 
@@ -119,10 +128,19 @@ void Mesh::build_corner_tables() {
 void Mesh::match_edges(const MeshOptions& options) {
   const int nc = n_corners();
   edge_twin_.assign(nc, -1);
-  auto lo = [&](int c) { return std::min(face_vertices_[c], face_vertices_[next_corner(c)]); };
-  auto hi = [&](int c) { return std::max(face_vertices_[c], face_vertices_[next_corner(c)]); };
+  // Each corner's edge endpoints, computed once: the sort below compares them often.
+  std::vector<int> lo_key(nc), hi_key(nc);
+  for (int f = 0; f < n_faces(); ++f) {
+    const int b = face_offsets_[f], e = face_offsets_[f + 1];
+    for (int c = b; c < e; ++c) {
+      const int u = face_vertices_[c], w = face_vertices_[c + 1 < e ? c + 1 : b];
+      lo_key[c] = std::min(u, w);
+      hi_key[c] = std::max(u, w);
+    }
+  }
+  auto hi = [&](int c) { return hi_key[c]; };
   std::vector<int> offsets, items;
-  bucket(nc, n_vertices(), lo, offsets, items);
+  bucket(nc, n_vertices(), [&](int c) { return lo_key[c]; }, offsets, items);
   for (int v = 0; v < n_vertices(); ++v) {
     auto* b = items.data() + offsets[v];
     auto* e = items.data() + offsets[v + 1];
@@ -314,53 +332,20 @@ void Mesh::build_fans(const MeshOptions& options) {
 
 namespace dgpc {
 
-// === Rings: each node's faces laid out for the propagation's inner loop. On
-// large meshes that loop is bound by memory latency, so a popped node's
-// triangles, with their lengths and area, are one contiguous record run: no
-// positions, face records or square roots are read for them.
-void Mesh::build_rings() {
+// === Per-node data the propagation reads directly: positions (a copy per fan,
+// so that split vertices need no indirection) and the longest face edge.
+void Mesh::measure_nodes() {
   const int nn = n_nodes();
   node_positions_.resize(nn);
   for (int i = 0; i < nn; ++i) node_positions_[i] = positions_[node_vertex_[i]];
-
-  fan_triangle_offsets_.assign(static_cast<size_t>(nn) + 1, 0);
-  fan_polygon_offsets_.assign(static_cast<size_t>(nn) + 1, 0);
-  for (int i = 0; i < nn; ++i) {
-    int triangles = 0, polygon_ints = 0;
-    for (const int* it = node_corners_begin(i); it < node_corners_end(i); ++it) {
-      const int m = face_size(corner_face_[*it]);
-      if (m == 3) ++triangles;
-      else polygon_ints += m;
-    }
-    fan_triangle_offsets_[i + 1] = fan_triangle_offsets_[i] + triangles;
-    fan_polygon_offsets_[i + 1] = fan_polygon_offsets_[i] + polygon_ints;
-  }
-  fan_triangles_.resize(fan_triangle_offsets_[nn]);
-  fan_polygons_.resize(fan_polygon_offsets_[nn]);
-  FanTriangle* tri = fan_triangles_.data();
-  int* poly = fan_polygons_.data();
   node_max_edge_.assign(nn, 0.0);
-  for (int i = 0; i < nn; ++i) {
-    const glm::dvec3& p = node_positions_[i];
-    for (const int* it = node_corners_begin(i); it < node_corners_end(i); ++it)
-      for (const int w : {next_corner(*it), prev_corner(*it)})
-        node_max_edge_[i] = std::max(node_max_edge_[i], glm::length(positions_[face_vertices_[w]] - p));
-    for (const int* it = node_corners_begin(i); it < node_corners_end(i); ++it) {
-      const int c = *it;
-      const int f = corner_face_[c];
-      const bool flip = flipped_[f] != 0;
-      auto onext = [&](int w) { return flip ? prev_corner(w) : next_corner(w); };
-      if (face_size(f) == 3) {
-        const int cn = onext(c), cp = onext(cn);
-        const glm::dvec3& pn = positions_[face_vertices_[cn]];
-        const glm::dvec3& pp = positions_[face_vertices_[cp]];
-        *tri++ = FanTriangle{corner_node_[cn], corner_node_[cp], glm::length(pn - p), glm::length(pp - p),
-                             glm::length(pp - pn), glm::length(glm::cross(pn - p, pp - p))};
-        continue;
-      }
-      *poly++ = face_size(f) - 1;
-      for (int w = onext(c); w != c; w = onext(w)) *poly++ = corner_node_[w];
-    }
+  for (int c = 0; c < n_corners(); ++c) {
+    const int n = next_corner(c);
+    const double len = glm::length(positions_[face_vertices_[n]] - positions_[face_vertices_[c]]);
+    double& a = node_max_edge_[corner_node_[c]];
+    double& b = node_max_edge_[corner_node_[n]];
+    a = std::max(a, len);
+    b = std::max(b, len);
   }
 }
 

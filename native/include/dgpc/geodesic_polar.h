@@ -7,6 +7,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "dgpc/detail/fan_cache.h"
 #include "dgpc/detail/indexed_heap.h"
 #include "dgpc/mesh.h"
 #include "dgpc/sources.h"
@@ -96,6 +97,7 @@ class GeodesicPolarSolver {
   std::vector<int> touched_;
   std::vector<char> mark_;
   detail::IndexedHeap heap_;
+  detail::FanCache fans_;
   std::int64_t popped_ = 0;
   double max_distance_ = kInfinity;
   bool cover_faces_ = false;

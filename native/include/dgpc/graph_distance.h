@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dgpc/detail/fan_cache.h"
 #include "dgpc/detail/indexed_heap.h"
 #include "dgpc/geodesic_polar.h"
 #include "dgpc/mesh.h"
@@ -32,6 +33,7 @@ class GraphDistanceSolver {
   std::vector<int> touched_;
   std::vector<char> mark_;
   detail::IndexedHeap heap_;
+  detail::FanCache fans_;
 };
 
 }  // namespace dgpc

@@ -92,21 +92,6 @@ class Mesh {
   const int* node_corners_begin(int node) const { return node_corners_.data() + node_corner_offsets_[node]; }
   const int* node_corners_end(int node) const { return node_corners_.data() + node_corner_offsets_[node + 1]; }
   int node_degree(int node) const { return node_corner_offsets_[node + 1] - node_corner_offsets_[node]; }
-  /// One triangle of a node's fan as the propagation reads it, stored per
-  /// node so that a popped node's triangles are one contiguous read.
-  struct FanTriangle {
-    int next, prev;       // the other two nodes, counter-clockwise (internal) after this one
-    double to_next;       // |node - next|
-    double to_prev;       // |node - prev|
-    double next_prev;     // |next - prev|
-    double area2;         // twice the area
-  };
-  const FanTriangle* node_triangles_begin(int node) const { return fan_triangles_.data() + fan_triangle_offsets_[node]; }
-  const FanTriangle* node_triangles_end(int node) const { return fan_triangles_.data() + fan_triangle_offsets_[node + 1]; }
-  /// The fan's faces with four or more vertices, one run each: the count of
-  /// other nodes, then those nodes counter-clockwise (internal) after this one.
-  const int* node_polygons_begin(int node) const { return fan_polygons_.data() + fan_polygon_offsets_[node]; }
-  const int* node_polygons_end(int node) const { return fan_polygons_.data() + fan_polygon_offsets_[node + 1]; }
   /// Length of the node's longest face edge.
   double node_max_edge(int node) const { return node_max_edge_[node]; }
   /// True when the fan is open: a boundary vertex, or one next to a cut.
@@ -124,7 +109,7 @@ class Mesh {
   void match_edges(const MeshOptions& options);
   void orient_pieces(const MeshOptions& options);
   void build_fans(const MeshOptions& options);
-  void build_rings();
+  void measure_nodes();
 
   std::vector<glm::dvec3> positions_;
   std::vector<int> face_offsets_;
@@ -143,10 +128,6 @@ class Mesh {
   std::vector<std::uint8_t> node_boundary_;
   std::vector<glm::dvec3> node_positions_;
   std::vector<double> node_max_edge_;
-  std::vector<int> fan_triangle_offsets_;
-  std::vector<FanTriangle> fan_triangles_;
-  std::vector<int> fan_polygon_offsets_;
-  std::vector<int> fan_polygons_;
 
   MeshDefects defects_;
 };

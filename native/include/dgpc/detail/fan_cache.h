@@ -1,0 +1,67 @@
+#pragma once
+// Internal (not API): each node's fan laid out for the propagation's inner loop,
+// built the first time a solver expands that node and kept for later queries.
+// On large meshes the inner loop is bound by memory latency, so a popped node's
+// triangles, with their lengths and area, are one contiguous run: no positions
+// or square roots are read for them afterwards. Building lazily keeps the Mesh
+// cheap to construct and a local query's cost proportional to what it touches.
+
+#include <vector>
+
+#include "dgpc/mesh.h"
+
+namespace dgpc::detail {
+
+/// One triangle of a node's fan.
+struct FanTriangle {
+  int next, prev;    // the other two nodes, counter-clockwise (internal) after this one
+  double to_next;    // |node - next|
+  double to_prev;    // |node - prev|
+  double next_prev;  // |next - prev|
+  double area2;      // twice the area
+};
+
+class FanCache {
+ public:
+  explicit FanCache(const Mesh& mesh) : mesh_(mesh), entries_(mesh.n_nodes()) {}
+
+  struct Span {
+    const FanTriangle* tri_begin;
+    const FanTriangle* tri_end;
+    const int* poly_begin;  // runs: [count of other nodes, those nodes counter-clockwise after this one]
+    const int* poly_end;
+  };
+
+  /// The node's fan, built on first use. Pointers stay valid until the next build.
+  Span get(int node) {
+    Entry& e = entries_[node];
+    if (e.tri_begin < 0) build(node, e);
+    return {triangles_.data() + e.tri_begin, triangles_.data() + e.tri_begin + e.tri_count,
+            polygons_.data() + e.poly_begin, polygons_.data() + e.poly_begin + e.poly_count};
+  }
+
+  /// Start loading a node's fan if it is already built (a hint only).
+  void prefetch(int node) const {
+    const Entry& e = entries_[node];
+    if (e.tri_begin < 0) return;
+    const char* p = reinterpret_cast<const char*>(triangles_.data() + e.tri_begin);
+    for (int line = 0; line < 4; ++line) __builtin_prefetch(p + 64 * line);
+  }
+
+ private:
+  struct Entry {
+    int tri_begin = -1;
+    int tri_count = 0;
+    int poly_begin = 0;
+    int poly_count = 0;
+  };
+
+  void build(int node, Entry& e);
+
+  const Mesh& mesh_;
+  std::vector<Entry> entries_;
+  std::vector<FanTriangle> triangles_;
+  std::vector<int> polygons_;
+};
+
+}  // namespace dgpc::detail

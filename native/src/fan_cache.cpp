@@ -1,0 +1,32 @@
+#include "dgpc/detail/fan_cache.h"
+
+#include <glm/geometric.hpp>
+
+namespace dgpc::detail {
+
+void FanCache::build(int node, Entry& e) {
+  const Mesh& m = mesh_;
+  e.tri_begin = static_cast<int>(triangles_.size());
+  e.poly_begin = static_cast<int>(polygons_.size());
+  const glm::dvec3& p = m.node_position(node);
+  for (const int* it = m.node_corners_begin(node); it < m.node_corners_end(node); ++it) {
+    const int c = *it;
+    const int f = m.corner_face(c);
+    const bool flip = m.is_flipped(f);
+    auto onext = [&](int w) { return flip ? m.prev_corner(w) : m.next_corner(w); };
+    if (m.face_size(f) == 3) {
+      const int cn = onext(c), cp = onext(cn);
+      const glm::dvec3 a = m.position(m.corner_vertex(cn)) - p;
+      const glm::dvec3 b = m.position(m.corner_vertex(cp)) - p;
+      triangles_.push_back(FanTriangle{m.corner_node(cn), m.corner_node(cp), glm::length(a), glm::length(b),
+                                       glm::length(b - a), glm::length(glm::cross(a, b))});
+      continue;
+    }
+    polygons_.push_back(m.face_size(f) - 1);
+    for (int w = onext(c); w != c; w = onext(w)) polygons_.push_back(m.corner_node(w));
+  }
+  e.tri_count = static_cast<int>(triangles_.size()) - e.tri_begin;
+  e.poly_count = static_cast<int>(polygons_.size()) - e.poly_begin;
+}
+
+}  // namespace dgpc::detail
