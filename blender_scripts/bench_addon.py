@@ -19,8 +19,8 @@ import _addon_path  # noqa: E402
 
 _addon_path.install()
 
+import bpy  # noqa: E402  (first: the bpy module puts addon_utils on sys.path)
 import addon_utils  # noqa: E402
-import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
 from dgpc_decal import bl_mesh, core, stamping  # noqa: E402
@@ -84,12 +84,13 @@ def main(argv):
         arrays = bl_mesh.read_arrays(mesh)
 
     print(f"  read_arrays_ms,{ms(read):.1f}")
-    print(f"  signature_ms,{ms(arrays.signature):.1f}")
+    print(f"  cache_check_ms,{ms(lambda: stamping.CACHE.get(arrays, False, mesh.as_pointer())):.1f}")
     result = None
 
     def compute():
         nonlocal result
-        result = core.stamp(stamping.CACHE, arrays, core.BasePoint(point=(0.5, 0.5, 0.0)), core.StampSettings(size=size))
+        result = core.stamp(stamping.CACHE, arrays, core.BasePoint(point=(0.5, 0.5, 0.0)), core.StampSettings(size=size),
+                            key=mesh.as_pointer())
 
     print(f"  compute_ms,{ms(compute):.1f}")
     reached = int(np.count_nonzero(result.vertex_distance >= 0))

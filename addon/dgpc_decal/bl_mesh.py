@@ -13,14 +13,24 @@ def read_arrays(mesh) -> core.MeshArrays:
     """Positions (float32), face offsets and corner vertices of an Object-Mode mesh."""
     n, n_faces, n_corners = len(mesh.vertices), len(mesh.polygons), len(mesh.loops)
     co = np.empty(n * 3, dtype=np.float32)
-    mesh.vertices.foreach_get("co", co)
-    loop_start = np.empty(n_faces, dtype=np.int32)
-    mesh.polygons.foreach_get("loop_start", loop_start)
-    loop_total = np.empty(n_faces, dtype=np.int32)
-    mesh.polygons.foreach_get("loop_total", loop_total)
     corner_vertices = np.empty(n_corners, dtype=np.int32)
-    mesh.loops.foreach_get("vertex_index", corner_vertices)
-    return core.MeshArrays.from_blender_layout(co.reshape(n, 3), loop_start, loop_total, corner_vertices)
+    attributes = mesh.attributes
+    if "position" in attributes and ".corner_vert" in attributes:
+        # Blender 4.x stores these as generic attributes: a bulk copy, ~100x faster
+        # than the per-element vertices/loops paths.
+        attributes["position"].data.foreach_get("vector", co)
+        attributes[".corner_vert"].data.foreach_get("value", corner_vertices)
+    else:  # Blender 3.x
+        mesh.vertices.foreach_get("co", co)
+        mesh.loops.foreach_get("vertex_index", corner_vertices)
+    offsets = np.empty(n_faces + 1, dtype=np.int32)
+    mesh.polygons.foreach_get("loop_start", offsets[:-1])
+    offsets[-1] = n_corners
+    # Blender keeps each face's corners contiguous and in face order, so the
+    # starts alone give the sizes (loop_total would cost another pass).
+    if n_faces and (offsets[0] != 0 or np.any(offsets[1:] <= offsets[:-1])):
+        raise ValueError("faces' corners are not stored contiguously in face order")
+    return core.MeshArrays(co.reshape(n, 3), offsets, corner_vertices)
 
 
 def selected_vertices(mesh) -> np.ndarray:
@@ -43,7 +53,12 @@ def write_uv(mesh, name: str, uv: np.ndarray, make_active: bool = False) -> None
         layer = layers.new(name=name, do_init=False)
         if layer is None:
             raise ValueError(f"cannot add UV layer '{name}': the mesh already has the maximum number of UV maps")
-    layer.data.foreach_set("uv", np.ascontiguousarray(uv, dtype=np.float32).ravel())
+    flat = np.ascontiguousarray(uv, dtype=np.float32).ravel()
+    attr = mesh.attributes.get(layer.name)
+    if attr is not None and attr.data_type == "FLOAT2":
+        attr.data.foreach_set("vector", flat)  # Blender 4.x: UV maps are attributes; a bulk copy
+    else:
+        layer.data.foreach_set("uv", flat)  # Blender 3.x
     if make_active:
         layers.active = layer
         layer.active_render = True

@@ -12,7 +12,6 @@ OUTSIDE_UV, so a clipped image never shows there.
 
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import dataclass, field
 
@@ -59,13 +58,10 @@ class MeshArrays:
             raise ValueError("faces' corners are not stored contiguously in face order")
         return MeshArrays(np.asarray(positions), offsets, np.asarray(corner_vertices))
 
-    def signature(self) -> bytes:
-        h = hashlib.blake2b(digest_size=16)
-        for a in (self.positions, self.face_offsets, self.corner_vertices):
-            a = np.ascontiguousarray(a)
-            h.update(str((a.dtype, a.shape)).encode())
-            h.update(a.data)
-        return h.digest()
+    def same_as(self, other: "MeshArrays") -> bool:
+        return all(a.shape == b.shape and np.array_equal(a, b) for a, b in (
+            (self.positions, other.positions), (self.face_offsets, other.face_offsets),
+            (self.corner_vertices, other.corner_vertices)))
 
 
 @dataclass
@@ -81,23 +77,50 @@ class StampResult:
     source: dict = field(default_factory=dict)
 
 
+class _Entry:
+    """A cached native mesh with its solver and the output buffers of its last stamp.
+    Buffers are updated sparsely: only the previous stamp's corners and vertices are
+    reset, so a stamp costs what the decal touches, not the whole mesh."""
+
+    def __init__(self, arrays: MeshArrays, strict: bool):
+        dgpc = native.load()
+        self.arrays = MeshArrays(arrays.positions.copy(), arrays.face_offsets.copy(), arrays.corner_vertices.copy())
+        self.strict = strict
+        self.mesh = dgpc.Mesh(arrays.positions, arrays.face_offsets, arrays.corner_vertices, strict=strict)
+        self.solver = dgpc.Solver(self.mesh)
+        n_corners, n = len(arrays.corner_vertices), len(arrays.positions)
+        self.corner_uv = np.empty((n_corners, 2), dtype=np.float32)
+        self.corner_uv[:] = OUTSIDE_UV
+        self.corner_color = None
+        self.vertex_distance = np.full(n, UNREACHED_DISTANCE, dtype=np.float32)
+        self.vertex_angle = np.zeros(n, dtype=np.float32)
+        self.last_corners = np.zeros(0, dtype=np.int64)
+        self.last_vertices = np.zeros(0, dtype=np.int64)
+
+    def colors(self):
+        if self.corner_color is None:
+            self.corner_color = np.empty((len(self.corner_uv), 4), dtype=np.float32)
+            self.corner_color[:] = NEUTRAL
+            self.last_color_corners = self.last_corners
+        return self.corner_color
+
+
 class MeshCache:
-    """One native mesh and solver per mesh signature, reused across stamps."""
+    """Native meshes reused across stamps while the mesh data stays the same
+    (compared exactly, array by array), keyed by the caller's mesh identity."""
 
     def __init__(self, capacity: int = 4):
         self.capacity = capacity
-        self._entries: dict[bytes, tuple] = {}
+        self._entries: dict = {}
 
     def clear(self):
         self._entries.clear()
 
-    def get(self, arrays: MeshArrays, strict: bool = False):
-        key = arrays.signature() + bytes([strict])
+    def get(self, arrays: MeshArrays, strict: bool = False, key=None) -> _Entry:
+        key = (key, strict)
         entry = self._entries.pop(key, None)
-        if entry is None:
-            dgpc = native.load()
-            mesh = dgpc.Mesh(arrays.positions, arrays.face_offsets, arrays.corner_vertices, strict=strict)
-            entry = (mesh, dgpc.Solver(mesh))
+        if entry is None or not entry.arrays.same_as(arrays):
+            entry = _Entry(arrays, strict)
         self._entries[key] = entry  # most recently used last
         while len(self._entries) > self.capacity:
             self._entries.pop(next(iter(self._entries)))
@@ -129,14 +152,16 @@ def distortion_colors(sigma, folded, inside) -> np.ndarray:
 
 
 def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: StampSettings,
-          with_colors: bool = True) -> StampResult:
-    """Compute the decal UVs (and distortion colours) for one stamp. Raises ValueError."""
+          with_colors: bool = True, key=None) -> StampResult:
+    """Compute the decal UVs (and distortion colours) for one stamp. Raises ValueError.
+    The result's arrays belong to the cache entry and stay valid until its next stamp."""
     if not (settings.size > 0 and math.isfinite(settings.size)):
         raise ValueError(f"decal size must be a positive number, got {settings.size}")
     if len(arrays.face_offsets) < 2:
         raise ValueError("the mesh has no faces")
     dgpc = native.load()
-    mesh, solver = cache.get(arrays, settings.strict)
+    entry = cache.get(arrays, settings.strict, key)
+    mesh, solver = entry.mesh, entry.solver
 
     if base.vertex is not None:
         if not 0 <= base.vertex < mesh.n_vertices:
@@ -162,11 +187,11 @@ def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: Stamp
     radius = settings.size * math.sqrt(0.5) * (1.0 + settings.margin)
     polar = solver.compute(**source, direction=right, max_distance=radius, eps=settings.eps, cover_faces=True)
     decal = dgpc.decal_uv(mesh, polar, settings.size, settings.rotation)
+    corners = decal["corners"]
 
-    n_corners = len(arrays.corner_vertices)
-    corner_uv = np.empty((n_corners, 2), dtype=np.float32)
-    corner_uv[:] = OUTSIDE_UV
-    corner_uv[decal["corners"]] = decal["uv"]
+    # Sparse update of the full-size buffers: reset the last stamp, write this one.
+    entry.corner_uv[entry.last_corners] = OUTSIDE_UV
+    entry.corner_uv[corners] = decal["uv"]
 
     # Faces inside the decal: their UV box meets the unit square.
     face_sizes = np.diff(arrays.face_offsets)[decal["faces"]]
@@ -178,23 +203,23 @@ def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: Stamp
 
     corner_color = None
     if with_colors:
-        face_colors = distortion_colors(decal["sigma"], decal["folded"], inside)
-        corner_color = np.empty((n_corners, 4), dtype=np.float32)
-        corner_color[:] = NEUTRAL
-        corner_color[decal["corners"]] = np.repeat(face_colors, face_sizes, axis=0)
+        corner_color = entry.colors()
+        corner_color[entry.last_color_corners] = NEUTRAL
+        corner_color[corners] = np.repeat(distortion_colors(decal["sigma"], decal["folded"], inside), face_sizes, axis=0)
+        entry.last_color_corners = corners
 
-    n = len(arrays.positions)
-    vertex_distance = np.full(n, UNREACHED_DISTANCE, dtype=np.float32)
-    vertex_angle = np.zeros(n, dtype=np.float32)
-    vertex_distance[polar.vertices] = polar.distance
-    vertex_angle[polar.vertices] = polar.angle
+    entry.vertex_distance[entry.last_vertices] = UNREACHED_DISTANCE
+    entry.vertex_angle[entry.last_vertices] = 0.0
+    entry.vertex_distance[polar.vertices] = polar.distance
+    entry.vertex_angle[polar.vertices] = polar.angle
+    entry.last_corners, entry.last_vertices = corners, polar.vertices
 
     sigma_inside = decal["sigma"][inside & ~decal["folded"]]
     return StampResult(
-        corner_uv=corner_uv,
+        corner_uv=entry.corner_uv,
         corner_color=corner_color,
-        vertex_distance=vertex_distance,
-        vertex_angle=vertex_angle,
+        vertex_distance=entry.vertex_distance,
+        vertex_angle=entry.vertex_angle,
         covered_faces=int(np.count_nonzero(inside)),
         max_abs_sigma=float(np.max(np.abs(sigma_inside))) if len(sigma_inside) else 0.0,
         folded_faces=int(np.count_nonzero(inside & decal["folded"])),

@@ -106,7 +106,7 @@ def _stamp(obj, request, vertex, was_edit, context) -> StampReport:
     up = None if s.up is None else tuple((to_object.to_3x3() @ Vector(s.up)))
     settings = core.StampSettings(size=s.size / scale, rotation=s.rotation, up=up, eps=s.eps, margin=s.margin,
                                   strict=s.strict)
-    result = core.stamp(CACHE, arrays, where, settings, with_colors=request.write_colors)
+    result = core.stamp(CACHE, arrays, where, settings, with_colors=request.write_colors, key=mesh.as_pointer())
 
     color_name, distance_name, angle_name = attribute_names(request.uv_layer)
     bl_mesh.write_uv(mesh, request.uv_layer, result.corner_uv, make_active=request.make_active)

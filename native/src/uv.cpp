@@ -23,10 +23,10 @@ DecalUV decal_uv(const Mesh& mesh, const PolarCoordinates& polar, const DecalOpt
     throw InvalidInput("decal size must be finite and > 0, got " + std::to_string(options.size));
   if (!std::isfinite(options.rotation)) throw InvalidInput("decal rotation must be finite");
   const auto& vs = polar.vertices;
-  auto slot = [&](int v) {
-    const auto it = std::lower_bound(vs.begin(), vs.end(), v);
-    return it != vs.end() && *it == v ? static_cast<int>(it - vs.begin()) : -1;
-  };
+  // Dense vertex -> entry lookup: one pass over the reached vertices, O(1) per corner.
+  std::vector<int> slots(mesh.n_vertices(), -1);
+  for (size_t k = 0; k < vs.size(); ++k) slots[vs[k]] = static_cast<int>(k);
+  auto slot = [&](int v) { return slots[v]; };
 
   // === Faces around the reached vertices whose every vertex was reached.
   DecalUV out;

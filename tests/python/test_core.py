@@ -41,11 +41,12 @@ def test_rotation_and_default_up(quad_grid):
     cache = core.MeshCache()
     base = core.BasePoint(vertex=24)
     plain = core.stamp(cache, a, base, core.StampSettings(size=1.0))  # normal +Z: up defaults to +Y
+    plain_uv, plain_distance = plain.corner_uv.copy(), plain.vertex_distance.copy()  # buffers are reused
     turned = core.stamp(cache, a, base, core.StampSettings(size=1.0, rotation=math.pi / 2))
-    covered = plain.corner_uv[:, 0] != np.float32(-1.0)
-    d = plain.corner_uv[covered] - 0.5
+    covered = plain_uv[:, 0] != np.float32(-1.0)
+    d = plain_uv[covered] - 0.5
     np.testing.assert_allclose(turned.corner_uv[covered] - 0.5, np.stack([d[:, 1], -d[:, 0]], axis=1), atol=1e-6)
-    np.testing.assert_array_equal(plain.vertex_distance[24], 0.0)
+    np.testing.assert_array_equal(plain_distance[24], 0.0)
     assert plain.source == {"kind": "vertex", "vertex": 24}
 
 
@@ -69,16 +70,28 @@ def test_distortion_colors():
 def test_cache_reuses_the_mesh(tri_grid):
     a = arrays(tri_grid)
     cache = core.MeshCache()
-    m1, _ = cache.get(a)
-    m2, _ = cache.get(core.MeshArrays(a.positions.copy(), a.face_offsets.copy(), a.corner_vertices.copy()))
+    m1 = cache.get(a).mesh
+    m2 = cache.get(core.MeshArrays(a.positions.copy(), a.face_offsets.copy(), a.corner_vertices.copy())).mesh
     assert m1 is m2
     moved = a.positions.copy()
     moved[3, 2] += 1
-    m3, _ = cache.get(core.MeshArrays(moved, a.face_offsets, a.corner_vertices))
+    m3 = cache.get(core.MeshArrays(moved, a.face_offsets, a.corner_vertices)).mesh
     assert m3 is not m1
 
 
-def test_blender_layout():
+def test_repeated_stamps_reset_the_previous_one(tri_grid):
+    a = arrays(tri_grid)
+    cache = core.MeshCache()
+    first = core.stamp(cache, a, core.BasePoint(vertex=10), core.StampSettings(size=0.5)).corner_uv.copy()
+    second = core.stamp(cache, a, core.BasePoint(vertex=70), core.StampSettings(size=0.5))
+    fresh = core.stamp(core.MeshCache(), a, core.BasePoint(vertex=70), core.StampSettings(size=0.5))
+    np.testing.assert_array_equal(second.corner_uv, fresh.corner_uv)
+    np.testing.assert_array_equal(second.corner_color, fresh.corner_color)
+    np.testing.assert_array_equal(second.vertex_distance, fresh.vertex_distance)
+    assert not np.array_equal(first, second.corner_uv)
+
+
+def test_blender_layout():  # noqa: D103
     a = core.MeshArrays.from_blender_layout(np.zeros((4, 3)), [0, 3], [3, 3], [0, 1, 2, 0, 2, 3])
     np.testing.assert_array_equal(a.face_offsets, [0, 3, 6])
     with pytest.raises(ValueError, match="not stored contiguously"):
