@@ -35,16 +35,21 @@ if(DGPC_BUILD_PYTHON)
   # Blender 3.4 (Debian) and the bpy 4.x module both run CPython 3.11: build for
   # exactly that interpreter and its headers, whatever python3 is first on PATH.
   set(DGPC_PYTHON "/usr/bin/python3.11" CACHE FILEPATH "CPython 3.11 to build the module for")
-  set(Python_EXECUTABLE "${DGPC_PYTHON}")
+  if(NOT SKBUILD)  # scikit-build-core names the interpreter itself
+    set(Python_EXECUTABLE "${DGPC_PYTHON}")
+  endif()
   find_package(Python 3.11 EXACT REQUIRED COMPONENTS Interpreter Development.Module)
   set(PYBIND11_FINDPYTHON ON)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(dgpc_python python/module.cpp)
   set_target_properties(dgpc_python PROPERTIES OUTPUT_NAME _dgpc LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
   target_link_libraries(dgpc_python PRIVATE dgpc)
+  if(SKBUILD)  # building the wheel: the module installs at the top level as `_dgpc`
+    install(TARGETS dgpc_python LIBRARY DESTINATION .)
+  endif()
 endif()
 
-if(DGPC_BUILD_PYTHON)
+if(DGPC_BUILD_PYTHON AND NOT SKBUILD)
   # The add-on as Blender installs it: its Python files plus the compiled core,
   # assembled in build/addon/dgpc_decal; `addon_zip` packs the installable zip.
   set(DGPC_ADDON_SOURCES __init__.py native.py core.py bl_mesh.py stamping.py material.py render.py props.py ops.py ui.py)

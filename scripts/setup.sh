@@ -22,10 +22,11 @@ fi
 root=$(cd "$(dirname "$0")/.." && pwd)
 bpy_version=4.5.15
 venv="$root/.venv"
-if ! "$venv/bin/python" -c "import bpy, pytest, sys; sys.exit(bpy.app.version_string.split()[0] != '$bpy_version')" \
+if ! "$venv/bin/python" -c "import bpy, pytest, scikit_build_core, pybind11, sys; sys.exit(bpy.app.version_string.split()[0] != '$bpy_version')" \
     > /dev/null 2>&1; then
   echo "setup: installing bpy==$bpy_version into .venv"
   /usr/bin/python3.11 -m venv "$venv"
   "$venv/bin/python" -m pip install -q --disable-pip-version-check "bpy==$bpy_version" pytest \
+    scikit-build-core pybind11 \
     > "$root/.venv/pip.log" 2>&1 || { tail -n 20 "$root/.venv/pip.log"; exit 1; }
 fi

@@ -5,6 +5,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 bash "$root/scripts/setup.sh"
 bash "$root/scripts/fetch_meshes.sh" > /dev/null
 bash "$root/scripts/build.sh"
+bash "$root/scripts/build_extension.sh" > /dev/null  # the packages, for the install test
+rm -rf "$root/build/extension_user"
 ctest_bin=$(command -v /usr/bin/ctest || command -v ctest)
 cd "$root/build"
 "$ctest_bin" --output-on-failure -j2

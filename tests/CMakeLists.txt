@@ -39,4 +39,7 @@ if(DGPC_BUILD_PYTHON)
   add_test(NAME blender_bpy4x COMMAND ${DGPC_BPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/blender/run.py)
   set_tests_properties(blender_3x blender_bpy4x PROPERTIES ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon"
     TIMEOUT 600)
+  # The 4.2+ extension package (made by scripts/build_extension.sh) installs and works.
+  add_test(NAME extension_bpy4x COMMAND ${DGPC_BPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/blender/extension_check.py
+    ${CMAKE_BINARY_DIR}/dgpc_decal_extension.zip ${CMAKE_BINARY_DIR}/extension_user)
 endif()

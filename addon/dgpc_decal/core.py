@@ -189,23 +189,36 @@ def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: Stamp
     decal = dgpc.decal_uv(mesh, polar, settings.size, settings.rotation)
     corners = decal["corners"]
 
-    # Sparse update of the full-size buffers: reset the last stamp, write this one.
-    entry.corner_uv[entry.last_corners] = OUTSIDE_UV
-    entry.corner_uv[corners] = decal["uv"]
-
-    # Faces inside the decal: their UV box meets the unit square.
+    # Faces inside the decal: their UV box meets the unit square. A folded face
+    # counts only near the square: far away (beyond a cut locus, e.g. the far side
+    # of a cube) its reversed UV polygon can wrap around the square, and it would
+    # show a mirrored copy of the image. Those faces get OUTSIDE_UV instead.
     face_sizes = np.diff(arrays.face_offsets)[decal["faces"]]
     starts = np.concatenate(([0], np.cumsum(face_sizes)[:-1])).astype(np.int64)
     uv = decal["uv"]
-    lo = np.minimum.reduceat(uv, starts, axis=0) if len(starts) else np.zeros((0, 2))
-    hi = np.maximum.reduceat(uv, starts, axis=0) if len(starts) else np.zeros((0, 2))
-    inside = np.all(lo <= 1.0, axis=1) & np.all(hi >= 0.0, axis=1)
+    if len(starts):
+        lo = np.minimum.reduceat(uv, starts, axis=0)
+        hi = np.maximum.reduceat(uv, starts, axis=0)
+        near = np.minimum.reduceat(np.max(np.abs(uv - 0.5), axis=1), starts) <= 0.5 * (1.0 + settings.margin)
+    else:
+        lo = hi = np.zeros((0, 2))
+        near = np.zeros(0, dtype=bool)
+    folded = decal["folded"]
+    overlaps = np.all(lo <= 1.0, axis=1) & np.all(hi >= 0.0, axis=1)
+    inside = overlaps & (~folded | near)
+    keep = np.repeat(~(overlaps & folded & ~near), face_sizes)
+    corners = corners[keep]
+
+    # Sparse update of the full-size buffers: reset the last stamp, write this one.
+    entry.corner_uv[entry.last_corners] = OUTSIDE_UV
+    entry.corner_uv[corners] = uv[keep]
 
     corner_color = None
     if with_colors:
         corner_color = entry.colors()
         corner_color[entry.last_color_corners] = NEUTRAL
-        corner_color[corners] = np.repeat(distortion_colors(decal["sigma"], decal["folded"], inside), face_sizes, axis=0)
+        face_colors = np.repeat(distortion_colors(decal["sigma"], folded, inside), face_sizes, axis=0)
+        corner_color[corners] = face_colors[keep]
         entry.last_color_corners = corners
 
     entry.vertex_distance[entry.last_vertices] = UNREACHED_DISTANCE
@@ -214,7 +227,7 @@ def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: Stamp
     entry.vertex_angle[polar.vertices] = polar.angle
     entry.last_corners, entry.last_vertices = corners, polar.vertices
 
-    sigma_inside = decal["sigma"][inside & ~decal["folded"]]
+    sigma_inside = decal["sigma"][inside & ~folded]
     return StampResult(
         corner_uv=entry.corner_uv,
         corner_color=corner_color,
@@ -222,7 +235,7 @@ def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: Stamp
         vertex_angle=entry.vertex_angle,
         covered_faces=int(np.count_nonzero(inside)),
         max_abs_sigma=float(np.max(np.abs(sigma_inside))) if len(sigma_inside) else 0.0,
-        folded_faces=int(np.count_nonzero(inside & decal["folded"])),
+        folded_faces=int(np.count_nonzero(inside & folded)),
         defects=mesh.defects,
         source=polar.source,
     )

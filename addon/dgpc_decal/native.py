@@ -12,7 +12,11 @@ BUILD_HINT = (
 def load():
     """Return the `_dgpc` extension module, or raise ImportError saying how to build it."""
     try:
-        return importlib.import_module(f"{__package__}._dgpc")
+        return importlib.import_module(f"{__package__}._dgpc")  # legacy add-on: the module sits beside us
+    except ImportError:
+        pass
+    try:
+        return importlib.import_module("_dgpc")  # Blender 4.2+ extension: installed from its wheel
     except ImportError as error:
         message = str(error)
         if "No module named" in message:

@@ -61,7 +61,9 @@ def test_default_cube_corner_is_exact(scene):
     uv = corner_uvs(mesh, "Decal")
     xyz, vi = corner_positions(mesh)
     neighbours = [k for k in range(len(mesh.vertices)) if np.sum(co[k] == 1.0) == 2]
-    angles = sorted(math.atan2(*(uv[list(vi).index(k)] - 0.5)[::-1]) % (2 * math.pi) for k in neighbours)
+    at_corner = [p for p in mesh.polygons if corner in p.vertices]  # the three faces meeting there
+    loop_of = {vi[l]: l for p in at_corner for l in p.loop_indices}
+    angles = sorted(math.atan2(*(uv[loop_of[k]] - 0.5)[::-1]) % (2 * math.pi) for k in neighbours)
     gaps = np.diff(angles + [angles[0] + 2 * math.pi])
     np.testing.assert_allclose(gaps, 2 * math.pi / 3, atol=1e-5)
 

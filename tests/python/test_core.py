@@ -121,3 +121,22 @@ def test_defect_description():
     assert core.describe_defects({"nonmanifold_edges": 0, "split_vertices": 0}) is None
     text = core.describe_defects({"nonmanifold_edges": 2, "flipped_faces": 1, "split_vertices": 0})
     assert "2 non-manifold edges" in text and "1 flipped faces" in text
+
+
+def cube():
+    p = np.array([[x, y, z] for z in (-1, 1) for y in (-1, 1) for x in (-1, 1)], dtype=np.float32)
+    faces = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]]
+    return core.MeshArrays(p, np.arange(0, 25, 4, dtype=np.int32), np.array(faces, dtype=np.int32).ravel())
+
+
+def test_far_side_of_a_cube_shows_no_image():
+    # A decal at the top face's centre reaches every face (cover_faces), and the
+    # bottom face's reversed UV polygon wraps around the square: it must not show it.
+    a = cube()
+    r = core.stamp(core.MeshCache(), a, core.BasePoint(point=(0.1, 0.2, 1.5)), core.StampSettings(size=0.5))
+    assert r.folded_faces == 0 and r.covered_faces == 1
+    bottom = slice(0, 4)  # face 0 is z = -1
+    np.testing.assert_array_equal(r.corner_uv[bottom], np.float32(core.OUTSIDE_UV[0]))
+    top = slice(4, 8)
+    xy = a.positions[a.corner_vertices[top], :2]
+    np.testing.assert_allclose(r.corner_uv[top], 0.5 + (xy - [0.1, 0.2]) / 0.5, atol=1e-6)
