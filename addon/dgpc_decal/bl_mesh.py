@@ -9,8 +9,11 @@ import numpy as np
 from . import core
 
 
-def read_arrays(mesh) -> core.MeshArrays:
-    """Positions (float32), face offsets and corner vertices of an Object-Mode mesh."""
+def read_arrays(mesh, previous: core.MeshArrays | None = None) -> core.MeshArrays:
+    """Positions (float32), face offsets and corner vertices of an Object-Mode mesh.
+    With the arrays of an earlier read of the same mesh, face offsets are reused
+    when the face count and every corner's vertex are unchanged (Blender 4.x reads
+    corners in ~1 ms but face starts only element by element)."""
     n, n_faces, n_corners = len(mesh.vertices), len(mesh.polygons), len(mesh.loops)
     co = np.empty(n * 3, dtype=np.float32)
     corner_vertices = np.empty(n_corners, dtype=np.int32)
@@ -23,6 +26,9 @@ def read_arrays(mesh) -> core.MeshArrays:
     else:  # Blender 3.x
         mesh.vertices.foreach_get("co", co)
         mesh.loops.foreach_get("vertex_index", corner_vertices)
+    if (previous is not None and len(previous.face_offsets) == n_faces + 1
+            and np.array_equal(previous.corner_vertices, corner_vertices)):
+        return core.MeshArrays(co.reshape(n, 3), previous.face_offsets, corner_vertices)
     offsets = np.empty(n_faces + 1, dtype=np.int32)
     mesh.polygons.foreach_get("loop_start", offsets[:-1])
     offsets[-1] = n_corners

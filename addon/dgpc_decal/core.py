@@ -116,6 +116,11 @@ class MeshCache:
     def clear(self):
         self._entries.clear()
 
+    def arrays(self, key, strict: bool = False):
+        """The arrays the entry for `key` was built from, or None."""
+        entry = self._entries.get((key, strict))
+        return entry.arrays if entry is not None else None
+
     def get(self, arrays: MeshArrays, strict: bool = False, key=None) -> _Entry:
         key = (key, strict)
         entry = self._entries.pop(key, None)
@@ -194,7 +199,7 @@ def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: Stamp
     # of a cube) its reversed UV polygon can wrap around the square, and it would
     # show a mirrored copy of the image. Those faces get OUTSIDE_UV instead.
     face_sizes = np.diff(arrays.face_offsets)[decal["faces"]]
-    starts = np.concatenate(([0], np.cumsum(face_sizes)[:-1])).astype(np.int64)
+    starts = np.concatenate(([0], np.cumsum(face_sizes)[:-1])).astype(np.int64) if len(face_sizes) else np.zeros(0, np.int64)
     uv = decal["uv"]
     if len(starts):
         lo = np.minimum.reduceat(uv, starts, axis=0)

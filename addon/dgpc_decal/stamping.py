@@ -79,7 +79,7 @@ def _stamp(obj, request, vertex, was_edit, context) -> StampReport:
     mesh = obj.data
     if len(mesh.polygons) == 0:
         raise ValueError(f"mesh '{mesh.name}' is empty: it has no faces")
-    arrays = bl_mesh.read_arrays(mesh)
+    arrays = bl_mesh.read_arrays(mesh, CACHE.arrays(mesh.as_pointer(), request.settings.strict))
 
     world = obj.matrix_world
     to_object = world.inverted_safe()

@@ -142,6 +142,36 @@ def test_decal_smaller_than_a_face_on_the_default_cube(scene):
         np.testing.assert_allclose(uv[k], 0.5 + (xyz[k, :2] - [0.3, -0.2]) / 0.5, atol=1e-6)
 
 
+def test_repeated_stamps_follow_edits(scene):
+    obj = grid_object(n=4, h=1.0)
+    for v in obj.data.vertices:
+        v.select = v.index == 12
+    assert stamp(size=3.0, base="VERTEX") == {"FINISHED"}
+    before = point_values(obj.data, "Decal_distance").copy()
+    obj.data.vertices[14].co.z += 1.0  # an edit between stamps must not hit a stale cache
+    assert stamp(size=3.0, base="VERTEX") == {"FINISHED"}
+    after = point_values(obj.data, "Decal_distance")
+    assert after[14] > before[14] + 0.1
+    # A topology edit with the same vertex count: one face fewer.
+    import bmesh
+
+    bm = bmesh.new()
+    bm.from_mesh(obj.data)
+    bm.faces.ensure_lookup_table()
+    bmesh.ops.delete(bm, geom=[bm.faces[0]], context="FACES_ONLY")
+    bm.to_mesh(obj.data)
+    bm.free()
+    for v in obj.data.vertices:
+        v.select = v.index == 12
+    assert stamp(size=3.0, base="VERTEX") == {"FINISHED"}
+    assert len(corner_uvs(obj.data, "Decal")) == len(obj.data.loops)
+    # Vertex 0 lost its only face: a stamp there reaches nothing and says so in its UVs.
+    for v in obj.data.vertices:
+        v.select = v.index == 0
+    assert stamp(size=3.0, base="VERTEX") == {"FINISHED"}
+    assert (corner_uvs(obj.data, "Decal") == -1.0).all()
+
+
 # === Every error report.
 
 def test_no_active_mesh(scene):

@@ -140,3 +140,31 @@ def test_far_side_of_a_cube_shows_no_image():
     top = slice(4, 8)
     xy = a.positions[a.corner_vertices[top], :2]
     np.testing.assert_allclose(r.corner_uv[top], 0.5 + (xy - [0.1, 0.2]) / 0.5, atol=1e-6)
+
+
+def test_native_module_errors_say_how_to_build(monkeypatch):
+    from dgpc_decal import native
+
+    def broken(name):
+        raise ImportError("undefined symbol: _Py_Dealloc" if name.endswith("_dgpc") else "No module named x")
+
+    monkeypatch.setattr(native.importlib, "import_module", broken)
+    with pytest.raises(ImportError, match=r"does not load in this Python .*bash scripts/build.sh"):
+        native.load()
+
+    def missing(name):
+        raise ImportError(f"No module named '{name}'")
+
+    monkeypatch.setattr(native.importlib, "import_module", missing)
+    with pytest.raises(ImportError, match="native module is missing from the add-on; build it with"):
+        native.load()
+
+
+def test_isolated_vertex_source_reaches_nothing():
+    a = arrays(grid(2, 2))
+    positions = np.vstack([a.positions, [[5, 5, 5]]]).astype(np.float32)
+    b = core.MeshArrays(positions, a.face_offsets, a.corner_vertices)
+    r = core.stamp(core.MeshCache(), b, core.BasePoint(vertex=9), core.StampSettings(size=1.0))
+    assert r.covered_faces == 0
+    assert (r.corner_uv == np.float32(core.OUTSIDE_UV[0])).all()
+    assert r.vertex_distance[9] == 0 and (r.vertex_distance[:9] == core.UNREACHED_DISTANCE).all()
