@@ -97,6 +97,17 @@ class _Entry:
         self.last_corners = np.zeros(0, dtype=np.int64)
         self.last_vertices = np.zeros(0, dtype=np.int64)
 
+    def nearest(self, point):
+        """Nearest surface point. The first query scans the faces; from the second
+        on, a grid built once answers it (a mesh stamped once never pays for it)."""
+        dgpc = native.load()
+        self._queries = getattr(self, "_queries", 0) + 1
+        if self._queries == 1:
+            return dgpc.nearest_surface_point(self.mesh, point)
+        if getattr(self, "_locator", None) is None:
+            self._locator = dgpc.SurfaceLocator(self.mesh)
+        return self._locator.nearest(point)
+
     def colors(self):
         if self.corner_color is None:
             self.corner_color = np.empty((len(self.corner_uv), 4), dtype=np.float32)
@@ -173,7 +184,7 @@ def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: Stamp
             raise ValueError(f"vertex {base.vertex} is out of range for {mesh.n_vertices} vertices")
         source = {"vertex": int(base.vertex)}
     elif base.point is not None:
-        hit = dgpc.nearest_surface_point(mesh, np.asarray(base.point, dtype=float))
+        hit = entry.nearest(np.asarray(base.point, dtype=float))
         if hit["kind"] == "vertex":
             source = {"vertex": hit["vertex"]}
         elif hit["kind"] == "edge":

@@ -85,7 +85,7 @@ def _stamp(obj, request, vertex, was_edit, context) -> StampReport:
     to_object = world.inverted_safe()
     base = request.base
     if base == "AUTO":
-        base = "VERTEX" if (vertex is not None or (was_edit and request.vertex is not None)) else "CURSOR"
+        base = "VERTEX" if vertex is not None else "CURSOR"
     if base == "VERTEX":
         if vertex is None:
             selected = bl_mesh.selected_vertices(mesh)

@@ -98,6 +98,14 @@ py::dict source_dict(const dgpc::Source& s) {
   return py::dict("kind"_a = "face", "face"_a = s.face, "point"_a = vec3_array(s.point));
 }
 
+py::dict surface_point_dict(const dgpc::SurfacePoint& s) {
+  py::dict out = source_dict(s.source);
+  out["face"] = s.face;
+  out["point"] = vec3_array(s.point);
+  out["distance"] = s.distance;
+  return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_dgpc, m) {
@@ -187,15 +195,31 @@ every face reaching into the radius. Returns PolarCoordinates. Raises ValueError
           py::gil_scoped_release release;
           s = dgpc::nearest_surface_point(mesh, q, snap_tolerance);
         }
-        py::dict out = source_dict(s.source);
-        out["face"] = s.face;
-        out["point"] = vec3_array(s.point);
-        out["distance"] = s.distance;
-        return out;
+        return surface_point_dict(s);
       },
       "mesh"_a, "point"_a, "snap_tolerance"_a = 1e-6,
       R"(Nearest point of the mesh surface to `point` (3,). Returns a dict: face, point (3,), distance,
 and the base point there: kind 'vertex' (vertex), 'edge' (edge=(a, b, t)) or 'face'.)");
+
+  py::class_<dgpc::SurfaceLocator>(m, "SurfaceLocator", py::module_local(),
+                                   "Nearest-surface-point queries through a grid built once per mesh.")
+      .def(py::init([](const dgpc::Mesh& mesh) {
+             py::gil_scoped_release release;
+             return new dgpc::SurfaceLocator(mesh);
+           }),
+           "mesh"_a, py::keep_alive<1, 2>(), "Builds the grid over `mesh` (kept alive). Raises ValueError if it has no faces.")
+      .def(
+          "nearest",
+          [](const dgpc::SurfaceLocator& locator, const Doubles& point, double snap_tolerance) {
+            const glm::dvec3 q = to_vec3(point, "point");
+            dgpc::SurfacePoint s;
+            {
+              py::gil_scoped_release release;
+              s = locator.nearest(q, snap_tolerance);
+            }
+            return surface_point_dict(s);
+          },
+          "point"_a, "snap_tolerance"_a = 1e-6, "Same result as nearest_surface_point(mesh, point), faster.");
 
   m.def(
       "decal_right",

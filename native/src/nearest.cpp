@@ -46,31 +46,119 @@ glm::dvec3 closest_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const g
   return a + ab * (vb / sum) + ac * (vc / sum);
 }
 
-}  // namespace
 
-SurfacePoint nearest_surface_point(const Mesh& mesh, const glm::dvec3& query, double snap_tolerance) {
-  if (mesh.n_faces() == 0) throw InvalidInput("the mesh has no faces");
-  if (!(std::isfinite(query.x) && std::isfinite(query.y) && std::isfinite(query.z)))
-    throw InvalidInput("query point is not finite");
-  SurfacePoint best;
-  double best2 = std::numeric_limits<double>::infinity();
-  for (int f = 0; f < mesh.n_faces(); ++f) {
-    const int b = mesh.face_begin(f), e = mesh.face_end(f);
-    const glm::dvec3& a = mesh.position(mesh.corner_vertex(b));
-    for (int c = b + 1; c + 1 < e; ++c) {
-      const glm::dvec3 q =
-          closest_on_triangle(query, a, mesh.position(mesh.corner_vertex(c)), mesh.position(mesh.corner_vertex(c + 1)));
-      const double d2 = glm::dot(q - query, q - query);
-      if (d2 < best2) {
-        best2 = d2;
-        best.face = f;
-        best.point = q;
-      }
+// Offers face f to the running best (squared distance best2).
+void visit_face(const Mesh& mesh, int f, const glm::dvec3& query, SurfacePoint& best, double& best2) {
+  const int b = mesh.face_begin(f), e = mesh.face_end(f);
+  const glm::dvec3& a = mesh.position(mesh.corner_vertex(b));
+  for (int c = b + 1; c + 1 < e; ++c) {
+    const glm::dvec3 q =
+        closest_on_triangle(query, a, mesh.position(mesh.corner_vertex(c)), mesh.position(mesh.corner_vertex(c + 1)));
+    const double d2 = glm::dot(q - query, q - query);
+    if (d2 < best2 || (d2 == best2 && f < best.face)) {  // ties go to the lowest face, as in the linear pass
+      best2 = d2;
+      best.face = f;
+      best.point = q;
     }
   }
+}
+
+void check_query(const glm::dvec3& query) {
+  if (!(std::isfinite(query.x) && std::isfinite(query.y) && std::isfinite(query.z)))
+    throw InvalidInput("query point is not finite");
+}
+
+SurfacePoint finish(const Mesh& mesh, SurfacePoint best, double best2, double snap_tolerance) {
   best.distance = std::sqrt(best2);
   best.source = snap_face_point(mesh, best.face, best.point, snap_tolerance);
   return best;
 }
+
+}  // namespace
+
+SurfacePoint nearest_surface_point(const Mesh& mesh, const glm::dvec3& query, double snap_tolerance) {
+  if (mesh.n_faces() == 0) throw InvalidInput("the mesh has no faces");
+  check_query(query);
+  SurfacePoint best;
+  double best2 = std::numeric_limits<double>::infinity();
+  for (int f = 0; f < mesh.n_faces(); ++f) visit_face(mesh, f, query, best, best2);
+  return finish(mesh, best, best2, snap_tolerance);
+}
+
+// === Uniform grid: cells about the size of an average face, each listing the
+// faces whose bounding box overlaps it.
+SurfaceLocator::SurfaceLocator(const Mesh& mesh) : mesh_(mesh) {
+  const int nf = mesh.n_faces();
+  if (nf == 0) throw InvalidInput("the mesh has no faces");
+  std::vector<glm::dvec3> lo(nf), hi(nf);
+  glm::dvec3 box_lo(std::numeric_limits<double>::infinity()), box_hi(-std::numeric_limits<double>::infinity());
+  double extent_sum = 0.0;
+  for (int f = 0; f < nf; ++f) {
+    lo[f] = hi[f] = mesh.position(mesh.corner_vertex(mesh.face_begin(f)));
+    for (int c = mesh.face_begin(f) + 1; c < mesh.face_end(f); ++c) {
+      lo[f] = glm::min(lo[f], mesh.position(mesh.corner_vertex(c)));
+      hi[f] = glm::max(hi[f], mesh.position(mesh.corner_vertex(c)));
+    }
+    box_lo = glm::min(box_lo, lo[f]);
+    box_hi = glm::max(box_hi, hi[f]);
+    const glm::dvec3 d = hi[f] - lo[f];
+    extent_sum += std::max({d.x, d.y, d.z});
+  }
+  const glm::dvec3 size = box_hi - box_lo;
+  const double longest = std::max({size.x, size.y, size.z});
+  // Cells of about one average face, but never more than ~4M of them.
+  cell_ = std::max(extent_sum / nf, longest / 160.0);
+  if (!(cell_ > 0.0)) cell_ = longest > 0.0 ? longest : 1.0;
+  origin_ = box_lo;
+  for (int k = 0; k < 3; ++k) dims_[k] = std::max(1, std::min(4096, static_cast<int>(size[k] / cell_) + 1));
+  auto cell_of = [&](const glm::dvec3& p, int k) {
+    return std::clamp(static_cast<int>((p[k] - origin_[k]) / cell_), 0, dims_[k] - 1);
+  };
+  const size_t n_cells = static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2];
+  cell_offsets_.assign(n_cells + 1, 0);
+  auto for_cells = [&](int f, auto&& body) {
+    for (int z = cell_of(lo[f], 2); z <= cell_of(hi[f], 2); ++z)
+      for (int y = cell_of(lo[f], 1); y <= cell_of(hi[f], 1); ++y)
+        for (int x = cell_of(lo[f], 0); x <= cell_of(hi[f], 0); ++x)
+          body((static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x);
+  };
+  for (int f = 0; f < nf; ++f) for_cells(f, [&](size_t cell) { ++cell_offsets_[cell + 1]; });
+  for (size_t c = 0; c < n_cells; ++c) cell_offsets_[c + 1] += cell_offsets_[c];
+  cell_faces_.resize(cell_offsets_[n_cells]);
+  std::vector<int> fill(cell_offsets_.begin(), cell_offsets_.end() - 1);
+  for (int f = 0; f < nf; ++f) for_cells(f, [&](size_t cell) { cell_faces_[fill[cell]++] = f; });
+}
+
+// Shells of cells around the query's cell, nearest first: a cell k shells away
+// is at least (k - 1) cells from the query (also when the query lies outside
+// the grid and is clamped onto it), so the search stops once that exceeds the best.
+SurfacePoint SurfaceLocator::nearest(const glm::dvec3& query, double snap_tolerance) const {
+  check_query(query);
+  int start[3];
+  for (int k = 0; k < 3; ++k)
+    start[k] = static_cast<int>(std::clamp((query[k] - origin_[k]) / cell_, 0.0, static_cast<double>(dims_[k] - 1)));
+  SurfacePoint best;
+  double best2 = std::numeric_limits<double>::infinity();
+  const int max_shell = std::max({dims_[0], dims_[1], dims_[2]});
+  for (int shell = 0; shell <= max_shell; ++shell) {
+    const double reach = (shell - 1) * cell_;
+    if (shell > 1 && reach * reach > best2) break;
+    for (int z = start[2] - shell; z <= start[2] + shell; ++z) {
+      if (z < 0 || z >= dims_[2]) continue;
+      for (int y = start[1] - shell; y <= start[1] + shell; ++y) {
+        if (y < 0 || y >= dims_[1]) continue;
+        const bool face_zy = std::abs(z - start[2]) == shell || std::abs(y - start[1]) == shell;
+        for (int x = start[0] - shell; x <= start[0] + shell; x += (face_zy || shell == 0) ? 1 : 2 * shell) {
+          if (x < 0 || x >= dims_[0]) continue;
+          const size_t cell = (static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x;
+          for (int k = cell_offsets_[cell]; k < cell_offsets_[cell + 1]; ++k)
+            visit_face(mesh_, cell_faces_[k], query, best, best2);
+        }
+      }
+    }
+  }
+  return finish(mesh_, best, best2, snap_tolerance);
+}
+
 
 }  // namespace dgpc

@@ -1,6 +1,7 @@
 #include "dgpc/uv.h"
 
 #include <cmath>
+#include <random>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -122,6 +123,25 @@ TEST(NearestSurfacePoint, ProjectsAndSnaps) {
   EXPECT_EQ(polygons.face_size(hex.face), 6);
   EXPECT_NEAR(glm::length(hex.point - glm::dvec3(1.0, 2.5, 0.0)), 0.0, 1e-15);
   expect_invalid([&] { nearest_surface_point(mesh, {NAN, 0, 0}); }, "not finite");
+}
+
+TEST(SurfaceLocator, AgreesWithTheLinearPass) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (const NamedMesh& fixture : all_fixtures()) {
+    SCOPED_TRACE(fixture.name);
+    const Mesh mesh = make_mesh(fixture.arrays);
+    const SurfaceLocator locator(mesh);
+    const double size = mesh_size(mesh);
+    const glm::dvec3 centre = 0.5 * (mesh.position(0) + mesh.position(mesh.n_vertices() - 1));
+    for (int k = 0; k < 40; ++k) {
+      const glm::dvec3 q = centre + size * glm::dvec3(u(rng), u(rng), u(rng)) * (k < 20 ? 0.3 : 1.0);
+      const SurfacePoint a = nearest_surface_point(mesh, q), b = locator.nearest(q);
+      EXPECT_EQ(a.distance, b.distance) << "query " << k;
+      EXPECT_EQ(a.face, b.face) << "query " << k;
+    }
+  }
+  expect_invalid([] { SurfaceLocator(make_mesh(Arrays{{{0, 0, 0}}, {0}, {}})); }, "the mesh has no faces");
 }
 
 }  // namespace

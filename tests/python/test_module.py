@@ -73,6 +73,10 @@ def test_edge_and_face_sources_and_nearest_point(tri_grid):
     np.testing.assert_allclose(on_face.distance, np.hypot(d[:, 0], d[:, 1]), atol=1e-12)
     snapped = _dgpc.nearest_surface_point(mesh, np.array([0.5, 0.5, 1.0]))
     assert snapped["kind"] == "vertex" and snapped["vertex"] == 2 * 9 + 2
+    locator = _dgpc.SurfaceLocator(mesh)
+    for q in ([1.1, 0.9, 2.0], [0.5, 0.5, 1.0], [-3.0, 7.0, 0.5]):
+        a, b = _dgpc.nearest_surface_point(mesh, np.array(q)), locator.nearest(np.array(q))
+        assert a["face"] == b["face"] and a["distance"] == b["distance"] and a["kind"] == b["kind"]
 
 
 def test_decal_uv_matches_the_formula(quad_grid):
@@ -199,9 +203,12 @@ def test_decal_errors(tri_grid):
         _dgpc.nearest_surface_point(empty, np.zeros(3))
     with pytest.raises(ValueError, match="query point is not finite"):
         _dgpc.nearest_surface_point(mesh, np.array([np.nan, 0, 0]))
+    with pytest.raises(ValueError, match="the mesh has no faces"):
+        _dgpc.SurfaceLocator(empty)
 
 
 def test_docstrings_at_every_def():
     for obj in (_dgpc.Mesh, _dgpc.Mesh.__init__, _dgpc.Solver.compute, _dgpc.nearest_surface_point,
+                _dgpc.SurfaceLocator, _dgpc.SurfaceLocator.nearest,
                 _dgpc.decal_uv, _dgpc.decal_right, _dgpc.PolarCoordinates.distance):
         assert obj.__doc__ and len(obj.__doc__) > 20

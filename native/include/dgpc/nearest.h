@@ -1,5 +1,7 @@
 #pragma once
 
+#include <vector>
+
 #include <glm/vec3.hpp>
 
 #include "dgpc/mesh.h"
@@ -16,10 +18,28 @@ struct SurfacePoint {
                            // nearest point lies within the snapping tolerance of one
 };
 
-/// Nearest surface point by one linear pass over the faces; no acceleration
-/// structure to build, so it is safe to call right after the mesh changes.
+/// Nearest surface point by one linear pass over the faces; nothing to build.
 /// Polygons are measured by a fan of triangles from their first vertex.
 /// \throws InvalidInput if the mesh has no faces or the query is not finite.
 SurfacePoint nearest_surface_point(const Mesh& mesh, const glm::dvec3& query, double snap_tolerance = 1e-6);
+
+/// The same query through a uniform grid of face bounding boxes, built once
+/// (linear time) and then answered by visiting only the cells near the query.
+/// Same results as nearest_surface_point. Thread-safe for concurrent queries.
+class SurfaceLocator {
+ public:
+  /// \throws InvalidInput if the mesh has no faces.
+  explicit SurfaceLocator(const Mesh& mesh);
+  /// \throws InvalidInput if the query is not finite.
+  SurfacePoint nearest(const glm::dvec3& query, double snap_tolerance = 1e-6) const;
+
+ private:
+  const Mesh& mesh_;
+  glm::dvec3 origin_{0.0};
+  double cell_ = 1.0;
+  int dims_[3] = {1, 1, 1};
+  std::vector<int> cell_offsets_;  // CSR: faces overlapping each cell
+  std::vector<int> cell_faces_;
+};
 
 }  // namespace dgpc
