@@ -25,7 +25,7 @@ def add_decal_layer(obj, image, uv_layer: str) -> list:
         mat = slot.material
         if mat is None:
             mat = slot.material = bpy.data.materials.new(f"{obj.name} Base")
-        if not mat.use_nodes:
+        if mat.node_tree is None:  # 5.0 deprecates touching use_nodes when the tree exists
             mat.use_nodes = True
         tree = mat.node_tree
         prefix = f"DGPC {uv_layer} "

@@ -20,4 +20,5 @@ bpy.ops.mesh.primitive_cube_add(size=2.0)
 bpy.context.scene.cursor.location = (0.2, 0.1, 1.5)
 assert bpy.ops.dgpc.stamp_decal("EXEC_DEFAULT", size=0.5, base="CURSOR") == {"FINISHED"}
 assert "Decal" in bpy.context.active_object.data.uv_layers
+bpy.ops.preferences.addon_disable(module="bl_ext.user_default.dgpc_decal")  # bpy 4.5 can hang at exit otherwise
 print("1 passed, 0 failed")

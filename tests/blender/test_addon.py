@@ -172,6 +172,19 @@ def test_repeated_stamps_follow_edits(scene):
     assert (corner_uvs(obj.data, "Decal") == -1.0).all()
 
 
+def test_undo_removes_the_stamp(scene):
+    grid_object(n=4, h=1.0)
+    scene.cursor.location = (2.0, 2.0, 0.0)
+    bpy.ops.ed.undo_push(message="before stamp")  # background Blender starts without an undo stack
+    # As the UI calls operators: with an undo step (the second positional argument).
+    assert bpy.ops.dgpc.stamp_decal("EXEC_DEFAULT", True, size=2.0, base="CURSOR") == {"FINISHED"}
+    assert "Decal" in bpy.data.objects["Grid"].data.uv_layers
+    bpy.ops.ed.undo()
+    mesh = bpy.data.objects["Grid"].data  # references do not survive undo
+    assert "Decal" not in mesh.uv_layers
+    assert "Decal_distortion" not in mesh.attributes
+
+
 # === Every error report.
 
 def test_no_active_mesh(scene):
