@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "dgpc/errors.h"
+#include "polygon.h"
 
 namespace dgpc::detail {
 
@@ -21,12 +22,6 @@ constexpr double kParallelTolerance = 1e-9;
 constexpr double kOffFaceTolerance = 1e-4;
 
 using glm::dvec3;
-
-struct Vec2 {
-  double x, y;
-};
-
-double cross2(const Vec2& a, const Vec2& b) { return a.x * b.y - a.y * b.x; }
 
 dvec3 safe_normalize(const dvec3& v) {
   const double len = glm::length(v);
@@ -258,49 +253,29 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
 
   double diameter = 0.0;
   for (int k = 0; k < size; ++k) diameter = std::max(diameter, glm::length(pos(k) - o));
-  const dvec3 normal = safe_normalize(mesh.face_normal(f));
-  if (glm::length(normal) == 0.0 || diameter == 0.0) {
+  const PolygonPlane plane = polygon_plane(mesh, f);
+  if (glm::length(plane.normal) == 0.0 || diameter == 0.0) {
     // Zero-area face: no plane to map into. The nearest vertex is the only sound base point.
     int best = 0;
     for (int k = 1; k < size; ++k)
       if (glm::length(pos(k) - point) < glm::length(pos(best) - point)) best = k;
     return vertex_map(mesh, mesh.corner_vertex(begin + best), options);
   }
-  dvec3 e1 = pos(1) - o;
-  e1 -= glm::dot(e1, normal) * normal;
-  e1 = glm::length(e1) > 0.0 ? glm::normalize(e1) : any_perpendicular(normal);
-  const dvec3 e2 = glm::cross(normal, e1);
-  auto flat = [&](const dvec3& q) { return Vec2{glm::dot(q - o, e1), glm::dot(q - o, e2)}; };
-
+  const dvec3 normal = plane.normal, e1 = plane.e1, e2 = plane.e2;
   double planarity = 0.0;
-  std::vector<Vec2> q(size);
-  for (int k = 0; k < size; ++k) {
-    q[k] = flat(pos(k));
-    planarity = std::max(planarity, std::abs(glm::dot(pos(k) - o, normal)));
-  }
+  for (int k = 0; k < size; ++k) planarity = std::max(planarity, std::abs(glm::dot(pos(k) - o, normal)));
   const double height = std::abs(glm::dot(point - o, normal));
   if (height > planarity + kOffFaceTolerance * diameter)
     throw InvalidInput("face source point is " + std::to_string(height) + " away from the plane of face " +
                        std::to_string(f));
-  const Vec2 p = flat(point);
+  const glm::dvec2 p = plane.flat(point);
 
   // Snap to a vertex, then to an edge, within a tolerance relative to the local edge length.
-  const Source snapped = snap_face_point(mesh, f, o + p.x * e1 + p.y * e2, options.snap_tolerance);
+  const Source snapped = snap_face_point(mesh, f, plane.lift(p), options.snap_tolerance);
   if (snapped.kind == Source::Kind::Vertex) return vertex_map(mesh, snapped.vertex, options);
   if (snapped.kind == Source::Kind::Edge) return edge_map(mesh, snapped.edge_a, snapped.edge_b, snapped.t, options);
-  // Winding number: the point must be inside the (possibly non-convex) polygon.
-  int winding = 0;
-  for (int k = 0; k < size; ++k) {
-    const Vec2& a = q[k];
-    const Vec2& b = q[(k + 1) % size];
-    const double side = cross2({b.x - a.x, b.y - a.y}, {p.x - a.x, p.y - a.y});
-    if (a.y <= p.y) {
-      if (b.y > p.y && side > 0) ++winding;
-    } else if (b.y <= p.y && side < 0) {
-      --winding;
-    }
-  }
-  if (winding == 0) throw InvalidInput("face source point lies outside face " + std::to_string(f));
+  if (!plane.contains(p)) throw InvalidInput("face source point lies outside face " + std::to_string(f));
+  const std::vector<glm::dvec2>& q = plane.corners;
 
   LocalMap map;
   map.resolved = Source::on_face(f, o + p.x * e1 + p.y * e2);

@@ -14,9 +14,9 @@ namespace dgpc {
 
 namespace {
 
-// Squared lengths of coordinates beyond this overflow double arithmetic in the
-// distance update; nothing sensible lives there.
-constexpr double kMaxCoordinate = 1e150;
+// The distance update forms fourth powers of lengths (Heron's product); beyond
+// this they would overflow double arithmetic. Nothing sensible lives there.
+constexpr double kMaxCoordinate = 1e60;
 
 std::string edge_name(int a, int b) {
   return "(" + std::to_string(std::min(a, b)) + ", " + std::to_string(std::max(a, b)) + ")";
@@ -71,7 +71,7 @@ void Mesh::validate_input() const {
       if (!std::isfinite(x))
         throw InvalidInput("vertex " + std::to_string(v) + " has a non-finite coordinate");
       if (std::abs(x) > kMaxCoordinate)
-        throw InvalidInput("vertex " + std::to_string(v) + " has a coordinate beyond 1e150");
+        throw InvalidInput("vertex " + std::to_string(v) + " has a coordinate beyond 1e60");
     }
   }
   if (face_offsets_.empty()) throw InvalidInput("face_offsets is empty; it needs n_faces + 1 entries");

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <utility>
 
 #include <glm/geometric.hpp>
 
 #include "dgpc/errors.h"
+#include "polygon.h"
 
 namespace dgpc {
 
@@ -47,25 +49,59 @@ glm::dvec3 closest_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const g
 }
 
 
+// Closest point of polygon f (four or more vertices) to p, in the plane the face
+// source maps it into (polygon.h): the projection when it falls inside the
+// polygon, convex or not, else the nearest point of its boundary. For a planar
+// face that is exact; for a non-planar one it is a point the face source accepts.
+glm::dvec3 closest_on_polygon(const Mesh& mesh, int f, const glm::dvec3& p) {
+  const int b = mesh.face_begin(f), n = mesh.face_size(f);
+  auto pos = [&](int k) -> const glm::dvec3& { return mesh.position(mesh.corner_vertex(b + k)); };
+  const glm::dvec3 normal_raw = mesh.face_normal(f);
+  const double len = glm::length(normal_raw);
+  if (len > 0.0) {
+    const glm::dvec3 normal = normal_raw / len, o = pos(0);
+    glm::dvec3 e1 = pos(1) - o;
+    e1 -= glm::dot(e1, normal) * normal;
+    if (glm::length(e1) > 0.0) {
+      e1 = glm::normalize(e1);
+      const glm::dvec3 e2 = glm::cross(normal, e1);
+      auto flat = [&](const glm::dvec3& x) { return glm::dvec2(glm::dot(x - o, e1), glm::dot(x - o, e2)); };
+      const glm::dvec2 q = flat(p);
+      if (detail::polygon_contains(n, [&](int k) { return flat(pos(k)); }, q)) return o + q.x * e1 + q.y * e2;
+    }
+  }
+  glm::dvec3 best = pos(0);
+  for (int k = 0; k < n; ++k) {
+    const glm::dvec3& u = pos(k);
+    const glm::dvec3 e = pos(k + 1 < n ? k + 1 : 0) - u;
+    const double len2 = glm::dot(e, e);
+    const glm::dvec3 x = len2 > 0.0 ? u + std::clamp(glm::dot(p - u, e) / len2, 0.0, 1.0) * e : u;
+    if (glm::dot(x - p, x - p) < glm::dot(best - p, best - p)) best = x;
+  }
+  return best;
+}
+
 // Offers face f to the running best (squared distance best2).
 void visit_face(const Mesh& mesh, int f, const glm::dvec3& query, SurfacePoint& best, double& best2) {
-  const int b = mesh.face_begin(f), e = mesh.face_end(f);
-  const glm::dvec3& a = mesh.position(mesh.corner_vertex(b));
-  for (int c = b + 1; c + 1 < e; ++c) {
-    const glm::dvec3 q =
-        closest_on_triangle(query, a, mesh.position(mesh.corner_vertex(c)), mesh.position(mesh.corner_vertex(c + 1)));
-    const double d2 = glm::dot(q - query, q - query);
-    if (d2 < best2 || (d2 == best2 && f < best.face)) {  // ties go to the lowest face, as in the linear pass
-      best2 = d2;
-      best.face = f;
-      best.point = q;
-    }
+  const int b = mesh.face_begin(f);
+  const glm::dvec3 q = mesh.face_size(f) == 3
+                           ? closest_on_triangle(query, mesh.position(mesh.corner_vertex(b)),
+                                                 mesh.position(mesh.corner_vertex(b + 1)),
+                                                 mesh.position(mesh.corner_vertex(b + 2)))
+                           : closest_on_polygon(mesh, f, query);
+  const double d2 = glm::dot(q - query, q - query);
+  if (d2 < best2 || (d2 == best2 && f < best.face)) {  // ties go to the lowest face, as in the linear pass
+    best2 = d2;
+    best.face = f;
+    best.point = q;
   }
 }
 
-void check_query(const glm::dvec3& query) {
+void check_query(const glm::dvec3& query, double snap_tolerance) {
   if (!(std::isfinite(query.x) && std::isfinite(query.y) && std::isfinite(query.z)))
     throw InvalidInput("query point is not finite");
+  if (!(snap_tolerance >= 0.0 && snap_tolerance < 0.5))
+    throw InvalidInput("snap_tolerance must be in [0, 0.5), got " + std::to_string(snap_tolerance));
 }
 
 SurfacePoint finish(const Mesh& mesh, SurfacePoint best, double best2, double snap_tolerance) {
@@ -78,7 +114,7 @@ SurfacePoint finish(const Mesh& mesh, SurfacePoint best, double best2, double sn
 
 SurfacePoint nearest_surface_point(const Mesh& mesh, const glm::dvec3& query, double snap_tolerance) {
   if (mesh.n_faces() == 0) throw InvalidInput("the mesh has no faces");
-  check_query(query);
+  check_query(query, snap_tolerance);
   SurfacePoint best;
   double best2 = std::numeric_limits<double>::infinity();
   for (int f = 0; f < mesh.n_faces(); ++f) visit_face(mesh, f, query, best, best2);
@@ -133,7 +169,7 @@ SurfaceLocator::SurfaceLocator(const Mesh& mesh) : mesh_(mesh) {
 // is at least (k - 1) cells from the query (also when the query lies outside
 // the grid and is clamped onto it), so the search stops once that exceeds the best.
 SurfacePoint SurfaceLocator::nearest(const glm::dvec3& query, double snap_tolerance) const {
-  check_query(query);
+  check_query(query, snap_tolerance);
   int start[3];
   for (int k = 0; k < 3; ++k)
     start[k] = static_cast<int>(std::clamp((query[k] - origin_[k]) / cell_, 0.0, static_cast<double>(dims_[k] - 1)));

@@ -23,6 +23,12 @@ DecalUV decal_uv(const Mesh& mesh, const PolarCoordinates& polar, const DecalOpt
     throw InvalidInput("decal size must be finite and > 0, got " + std::to_string(options.size));
   if (!std::isfinite(options.rotation)) throw InvalidInput("decal rotation must be finite");
   const auto& vs = polar.vertices;
+  if (polar.distance.size() != vs.size() || polar.angle.size() != vs.size())
+    throw InvalidInput("polar coordinates are inconsistent: vertices, distance and angle differ in length");
+  for (const int v : vs)
+    if (v < 0 || v >= mesh.n_vertices())
+      throw InvalidInput("polar coordinates name vertex " + std::to_string(v) + ", out of range for this mesh's " +
+                         std::to_string(mesh.n_vertices()) + " vertices (computed on another mesh?)");
   // Dense vertex -> entry lookup: one pass over the reached vertices, O(1) per corner.
   std::vector<int> slots(mesh.n_vertices(), -1);
   for (size_t k = 0; k < vs.size(); ++k) slots[vs[k]] = static_cast<int>(k);

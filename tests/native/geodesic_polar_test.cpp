@@ -404,18 +404,17 @@ TEST(Defects, FinFlippedFaceAndBowTieStayExactOnTheCleanSide) {
     const Mesh mesh = make_mesh(a);
     ASSERT_EQ(mesh.defects().flipped_faces, 1);
     expect_planar_vertex_source(mesh, 8);
-    // Source on the flipped face's vertex whose lowest face is the flipped one:
-    // theta follows that face's (clockwise) orientation.
-    const int f = 40, s = a.face_vertices[3 * f];
-    int lowest = -1;
-    for (int g = 0; g < mesh.n_faces() && lowest < 0; ++g)
-      for (int c = mesh.face_begin(g); c < mesh.face_end(g); ++c)
-        if (mesh.corner_vertex(c) == s) lowest = g;
-    if (lowest == f) {
-      const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(s));
-      const glm::dvec3 ref = mesh.position(default_reference_vertex(mesh, s)) - mesh.position(s);
-      expect_polar(mesh, result, planar_expected(mesh, mesh.position(s), ref, true), kExact, kExact);
-    }
+  }
+  {
+    // Source at a vertex whose lowest-index face is the flipped one (face 0 at
+    // vertex 0): theta follows that face's clockwise orientation.
+    Arrays a = triangle_grid(6, 6);
+    std::swap(a.face_vertices[1], a.face_vertices[2]);
+    const Mesh mesh = make_mesh(a);
+    ASSERT_EQ(mesh.defects().flipped_faces, 1);
+    const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(0));
+    const glm::dvec3 ref = mesh.position(default_reference_vertex(mesh, 0)) - mesh.position(0);
+    expect_polar(mesh, result, planar_expected(mesh, mesh.position(0), ref, true), kExact, kExact);
   }
   {
     // Bow-tie: two grids sharing vertex 15. A source in the first grid is exact

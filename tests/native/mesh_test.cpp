@@ -52,7 +52,7 @@ TEST(MeshValidation, NonFiniteCoordinate) {
   expect_invalid([&] { make_mesh(a); }, "vertex 1 has a non-finite coordinate");
   a.positions[1].y = std::numeric_limits<double>::infinity();
   expect_invalid([&] { make_mesh(a); }, "vertex 1 has a non-finite coordinate");
-  a.positions[1].y = 1e200;
+  a.positions[1].y = 1e61;
   expect_invalid([&] { make_mesh(a); }, "vertex 1 has a coordinate beyond");
 }
 

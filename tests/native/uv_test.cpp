@@ -125,6 +125,24 @@ TEST(NearestSurfacePoint, ProjectsAndSnaps) {
   expect_invalid([&] { nearest_surface_point(mesh, {NAN, 0, 0}); }, "not finite");
 }
 
+TEST(NearestSurfacePoint, NonConvexPolygonGivesAValidFaceSource) {
+  // An L-shaped hexagon (face 0, first vertex at its reflex-side corner) and the
+  // quad filling its notch: a fan from the hexagon's first vertex would cover the notch.
+  Arrays a;
+  a.positions = {{2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}, {0, 0, 0}, {2, 0, 0}, {2, 2, 0}};
+  a.face_offsets = {0, 6, 10};
+  a.face_vertices = {0, 1, 2, 3, 4, 5, 1, 0, 6, 2};
+  const Mesh mesh = make_mesh(a);
+  for (const glm::dvec3 q : {glm::dvec3(1.4, 1.6, 0.5), glm::dvec3(0.5, 1.5, -0.2), glm::dvec3(1.5, 0.5, 0.3)}) {
+    const SurfacePoint hit = nearest_surface_point(mesh, q);
+    EXPECT_NEAR(glm::length(hit.point - glm::dvec3(q.x, q.y, 0.0)), 0.0, 1e-15);
+    EXPECT_EQ(hit.face, q.x > 1 && q.y > 1 ? 1 : 0);
+    const PolarCoordinates polar = geodesic_polar(mesh, hit.source);  // a valid source: no throw
+    for (size_t k = 0; k < polar.vertices.size(); ++k)
+      EXPECT_NEAR(polar.distance[k], glm::length(mesh.position(polar.vertices[k]) - hit.point), 1e-12);
+  }
+}
+
 TEST(SurfaceLocator, AgreesWithTheLinearPass) {
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(-1.5, 1.5);

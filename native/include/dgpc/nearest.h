@@ -19,7 +19,8 @@ struct SurfacePoint {
 };
 
 /// Nearest surface point by one linear pass over the faces; nothing to build.
-/// Polygons are measured by a fan of triangles from their first vertex.
+/// Polygons (convex or not) are measured in their best-fit plane, the plane a
+/// face source maps them into, so every result is a valid face source.
 /// \throws InvalidInput if the mesh has no faces or the query is not finite.
 SurfacePoint nearest_surface_point(const Mesh& mesh, const glm::dvec3& query, double snap_tolerance = 1e-6);
 
