@@ -105,20 +105,28 @@ def run_job(job: dict) -> str:
             f"max |sigma| {report.max_abs_sigma:.3f}, source {report.source['kind']}")
 
 
+def fail(message):
+    print(f"stamp_decal: error: {message}".replace("\n", " "), file=sys.stderr)
+    sys.exit(1)
+
+
 def main(argv):
     args = parse(argv)
-    if args.batch:
-        with open(args.batch) as f:
-            jobs = json.load(f)["jobs"]
-    else:
-        jobs = [job_from_args(args)]
+    try:
+        if args.batch:
+            with open(args.batch) as f:
+                jobs = json.load(f)["jobs"]
+            if not isinstance(jobs, list) or not all(isinstance(j, dict) for j in jobs):
+                raise ValueError("'jobs' must be a list of objects")
+        else:
+            jobs = [job_from_args(args)]
+    except (OSError, ValueError, KeyError, TypeError) as error:
+        fail(f"{args.batch}: {error}")
     for k, job in enumerate(jobs):
         try:
             print("stamp_decal:", run_job(job))
-        except (ValueError, ImportError, RuntimeError, OSError, KeyError, TypeError) as error:
-            where = f"job {k}: " if args.batch else ""
-            print(f"stamp_decal: error: {where}{error}".replace("\n", " "), file=sys.stderr)
-            sys.exit(1)
+        except Exception as error:  # noqa: BLE001 - any error: one line and a non-zero exit
+            fail(f"{'job %d: ' % k if args.batch else ''}{type(error).__name__ + ': ' if not isinstance(error, ValueError) else ''}{error}")
 
 
 if __name__ == "__main__":

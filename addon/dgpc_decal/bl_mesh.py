@@ -9,11 +9,9 @@ import numpy as np
 from . import core
 
 
-def read_arrays(mesh, previous: core.MeshArrays | None = None) -> core.MeshArrays:
-    """Positions (float32), face offsets and corner vertices of an Object-Mode mesh.
-    With the arrays of an earlier read of the same mesh, face offsets are reused
-    when the face count and every corner's vertex are unchanged (Blender 4.x reads
-    corners in ~1 ms but face starts only element by element)."""
+def read_arrays(mesh) -> core.MeshArrays:
+    """Positions (float32, object space), face offsets and corner vertices of an
+    Object-Mode mesh."""
     n, n_faces, n_corners = len(mesh.vertices), len(mesh.polygons), len(mesh.loops)
     co = np.empty(n * 3, dtype=np.float32)
     corner_vertices = np.empty(n_corners, dtype=np.int32)
@@ -26,9 +24,6 @@ def read_arrays(mesh, previous: core.MeshArrays | None = None) -> core.MeshArray
     else:  # Blender 3.x
         mesh.vertices.foreach_get("co", co)
         mesh.loops.foreach_get("vertex_index", corner_vertices)
-    if (previous is not None and len(previous.face_offsets) == n_faces + 1
-            and np.array_equal(previous.corner_vertices, corner_vertices)):
-        return core.MeshArrays(co.reshape(n, 3), previous.face_offsets, corner_vertices)
     offsets = np.empty(n_faces + 1, dtype=np.int32)
     mesh.polygons.foreach_get("loop_start", offsets[:-1])
     offsets[-1] = n_corners
@@ -44,6 +39,25 @@ def selected_vertices(mesh) -> np.ndarray:
     sel = np.empty(len(mesh.vertices), dtype=bool)
     mesh.vertices.foreach_get("select", sel)
     return np.flatnonzero(sel)
+
+
+def check_names(mesh, uv_layer: str, color_name: str | None, point_names: tuple) -> None:
+    """Refuse, before anything is written, names that belong to the user's data
+    of another kind, and a UV map that cannot be added."""
+    layers = mesh.uv_layers
+    if layers.get(uv_layer) is None:
+        if uv_layer in mesh.attributes:
+            raise ValueError(f"'{uv_layer}' is already a non-UV attribute of the mesh; choose another UV layer name")
+        if len(layers) >= 8:
+            raise ValueError(f"cannot add UV layer '{uv_layer}': the mesh already has the maximum of 8 UV maps")
+    wanted = [(n, "FLOAT", "POINT") for n in point_names]
+    if color_name is not None:
+        wanted.append((color_name, "FLOAT_COLOR", "CORNER"))
+    for name, data_type, domain in wanted:
+        attr = mesh.attributes.get(name)
+        if attr is not None and (attr.data_type != data_type or attr.domain != domain):
+            raise ValueError(f"attribute '{name}' already exists as {attr.data_type} on {attr.domain}; "
+                             "choose another UV layer name to stamp")
 
 
 def write_uv(mesh, name: str, uv: np.ndarray, make_active: bool = False) -> None:

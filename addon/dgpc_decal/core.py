@@ -34,6 +34,8 @@ class StampSettings:
     eps: float = 1e-12              # DGPC acceptance threshold
     margin: float = 0.05            # extra radius beyond the square's half-diagonal, relative
     strict: bool = False            # refuse tolerated mesh defects
+    up_is_hint: bool = False        # up parallel to the normal: fall back to default_up instead of failing
+    mirror: bool = False            # the surface is seen mirrored (negative-determinant transform)
 
 
 @dataclass(frozen=True)
@@ -127,10 +129,6 @@ class MeshCache:
     def clear(self):
         self._entries.clear()
 
-    def arrays(self, key, strict: bool = False):
-        """The arrays the entry for `key` was built from, or None."""
-        entry = self._entries.get((key, strict))
-        return entry.arrays if entry is not None else None
 
     def get(self, arrays: MeshArrays, strict: bool = False, key=None) -> _Entry:
         key = (key, strict)
@@ -198,11 +196,17 @@ def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: Stamp
     probe = solver.compute(**source, max_distance=1e-300)
     normal = probe.frame[2]
     up = np.asarray(settings.up, dtype=float) if settings.up is not None else default_up(normal)
+    if settings.up_is_hint and np.linalg.norm(np.cross(up, normal)) <= 1e-6 * np.linalg.norm(up) * np.linalg.norm(normal):
+        up = default_up(normal)  # e.g. the view looks straight down on the surface
     right = dgpc.decal_right(up, normal)
 
     radius = settings.size * math.sqrt(0.5) * (1.0 + settings.margin)
     polar = solver.compute(**source, direction=right, max_distance=radius, eps=settings.eps, cover_faces=True)
-    decal = dgpc.decal_uv(mesh, polar, settings.size, settings.rotation)
+    # Seen mirrored, the computed right points left and angles run clockwise:
+    # mirror u and the rotation so that the image reads as it should.
+    decal = dgpc.decal_uv(mesh, polar, settings.size, -settings.rotation if settings.mirror else settings.rotation)
+    if settings.mirror:
+        decal["uv"][:, 0] = 1.0 - decal["uv"][:, 0]
     corners = decal["corners"]
 
     # Faces inside the decal: their UV box meets the unit square. A folded face

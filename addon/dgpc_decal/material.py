@@ -25,8 +25,16 @@ def add_decal_layer(obj, image, uv_layer: str) -> list:
         mat = slot.material
         if mat is None:
             mat = slot.material = bpy.data.materials.new(f"{obj.name} Base")
+        elif mat.users > 1:
+            # Shared with other objects, which lack the decal's UV map: give this
+            # object its own copy rather than change theirs.
+            mat = slot.material = mat.copy()
         if mat.node_tree is None:  # 5.0 deprecates touching use_nodes when the tree exists
+            colour = tuple(mat.diffuse_color)
             mat.use_nodes = True
+            principled = next((n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"), None)
+            if principled is not None:  # keep the look the material had without nodes
+                principled.inputs["Base Color"].default_value = colour
         tree = mat.node_tree
         prefix = f"DGPC {uv_layer} "
         tex = tree.nodes.get(prefix + "Image")

@@ -1,6 +1,8 @@
 """Loads the compiled core that ships inside this add-on's folder (no bpy)."""
 
+import glob
 import importlib
+import os
 import sys
 
 BUILD_HINT = (
@@ -19,6 +21,12 @@ def load():
         return importlib.import_module("_dgpc")  # Blender 4.2+ extension: installed from its wheel
     except ImportError as error:
         message = str(error)
+        here = os.path.dirname(os.path.abspath(__file__))
+        built = [os.path.basename(f) for f in glob.glob(os.path.join(here, "_dgpc*.so"))]
+        if built and "No module named" in message:
+            raise ImportError(
+                f"dgpc: the native module {built[0]} was built for another Python; this Blender runs "
+                f"{sys.version.split()[0]}; {BUILD_HINT}") from error
         if "No module named" in message:
             raise ImportError(f"dgpc: the native module is missing from the add-on; {BUILD_HINT}") from error
         raise ImportError(

@@ -35,12 +35,15 @@ class DGPC_OT_stamp_decal(bpy.types.Operator):
 
         request = stamping.StampRequest(
             settings=core.StampSettings(size=self.size, rotation=self.rotation, up=stamping.view_up(context),
-                                        eps=self.eps, margin=self.margin),
+                                        eps=self.eps, margin=self.margin, up_is_hint=True),
             uv_layer=self.uv_layer, base=self.base, write_colors=self.write_colors, make_active=self.make_active)
         try:
             report = stamping.stamp_object(context.active_object, request, context)
         except (ValueError, ImportError) as error:
             self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        except Exception as error:  # noqa: BLE001 - a report, not a traceback, for anything else
+            self.report({"ERROR"}, f"dgpc: unexpected error: {type(error).__name__}: {error}")
             return {"CANCELLED"}
         for warning in report.warnings:
             self.report({"WARNING"}, warning)

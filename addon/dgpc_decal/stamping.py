@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import bpy
 import numpy as np
-from mathutils import Matrix, Vector
+from mathutils import Vector
 
 from . import bl_mesh, core
 
@@ -60,29 +60,39 @@ def stamp_object(obj, request: StampRequest, context=None) -> StampReport:
         raise ValueError("no active mesh object")
     if not request.uv_layer:
         raise ValueError("the UV layer name is empty")
-    was_edit = obj.mode == "EDIT"
+    mode = obj.mode
+    was_edit = mode == "EDIT"
     vertex = request.vertex
-    if was_edit:
-        if vertex is None:
-            vertex = _edit_mode_vertex(obj)
-        # Edit-Mode data lives in BMesh; one switch writes it back to the mesh
-        # (Blender needs that anyway before mesh arrays can be read or written).
+    if was_edit and vertex is None:
+        vertex = _edit_mode_vertex(obj)
+    if mode != "OBJECT":
+        # Edit (and Sculpt) Mode data lives elsewhere; one switch writes it back to
+        # the mesh (Blender needs that anyway before mesh arrays can be read or written).
         bpy.ops.object.mode_set(mode="OBJECT")
     try:
         return _stamp(obj, request, vertex, was_edit, context)
     finally:
-        if was_edit:
-            bpy.ops.object.mode_set(mode="EDIT")
+        if mode != "OBJECT":
+            bpy.ops.object.mode_set(mode=mode)
 
 
 def _stamp(obj, request, vertex, was_edit, context) -> StampReport:
     mesh = obj.data
     if len(mesh.polygons) == 0:
         raise ValueError(f"mesh '{mesh.name}' is empty: it has no faces")
-    arrays = bl_mesh.read_arrays(mesh, CACHE.arrays(mesh.as_pointer(), request.settings.strict))
+    color_name, distance_name, angle_name = attribute_names(request.uv_layer)
+    bl_mesh.check_names(mesh, request.uv_layer, color_name if request.write_colors else None,
+                        (distance_name, angle_name))
+    arrays = bl_mesh.read_arrays(mesh)
 
+    # Work in world space: the decal's size, up and distances are world quantities,
+    # whatever the object's scale (also non-uniform or mirrored).
     world = obj.matrix_world
-    to_object = world.inverted_safe()
+    linear = np.array(world.to_3x3(), dtype=np.float64)
+    offset = np.array(world.translation, dtype=np.float64)
+    positions = arrays.positions.astype(np.float64) @ linear.T + offset
+    arrays = core.MeshArrays(positions, arrays.face_offsets, arrays.corner_vertices)
+
     base = request.base
     if base == "AUTO":
         base = "VERTEX" if vertex is not None else "CURSOR"
@@ -94,25 +104,21 @@ def _stamp(obj, request, vertex, was_edit, context) -> StampReport:
             vertex = int(selected[0])
         where = core.BasePoint(vertex=int(vertex))
     elif base == "CURSOR":
-        where = core.BasePoint(point=tuple(to_object @ context.scene.cursor.location))
+        where = core.BasePoint(point=tuple(context.scene.cursor.location))
     elif base == "POINT":
-        where = core.BasePoint(point=tuple(to_object @ Vector(request.point)))
+        where = core.BasePoint(point=tuple(request.point))
     else:
         raise ValueError(f"unknown base point mode '{base}'")
 
-    # World size and up into object space (uniform scale assumed for the size).
     s = request.settings
-    scale = float(np.cbrt(abs(world.to_3x3().determinant()))) or 1.0
-    up = None if s.up is None else tuple((to_object.to_3x3() @ Vector(s.up)))
-    settings = core.StampSettings(size=s.size / scale, rotation=s.rotation, up=up, eps=s.eps, margin=s.margin,
-                                  strict=s.strict)
+    settings = core.StampSettings(size=s.size, rotation=s.rotation, up=s.up, eps=s.eps, margin=s.margin,
+                                  strict=s.strict, up_is_hint=s.up_is_hint, mirror=np.linalg.det(linear) < 0)
     result = core.stamp(CACHE, arrays, where, settings, with_colors=request.write_colors, key=mesh.as_pointer())
 
-    color_name, distance_name, angle_name = attribute_names(request.uv_layer)
     bl_mesh.write_uv(mesh, request.uv_layer, result.corner_uv, make_active=request.make_active)
     if request.write_colors:
         bl_mesh.write_corner_colors(mesh, color_name, result.corner_color)
-    bl_mesh.write_point_floats(mesh, distance_name, result.vertex_distance * scale)
+    bl_mesh.write_point_floats(mesh, distance_name, result.vertex_distance)
     bl_mesh.write_point_floats(mesh, angle_name, result.vertex_angle)
     mesh.update()
 

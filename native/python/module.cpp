@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -98,6 +99,14 @@ py::dict source_dict(const dgpc::Source& s) {
   return py::dict("kind"_a = "face", "face"_a = s.face, "point"_a = vec3_array(s.point));
 }
 
+// The solver keeps per-query scratch memory; the GIL is released while it runs,
+// so concurrent Python threads on one solver are serialised here.
+struct LockedSolver {
+  explicit LockedSolver(const dgpc::Mesh& mesh) : solver(mesh) {}
+  dgpc::GeodesicPolarSolver solver;
+  std::mutex mutex;
+};
+
 py::dict surface_point_dict(const dgpc::SurfacePoint& s) {
   py::dict out = source_dict(s.source);
   out["face"] = s.face;
@@ -162,11 +171,13 @@ Raises ValueError naming the face or vertex at fault.)")
       .def_property_readonly("step_ratio", [](const dgpc::PolarCoordinates& p) { return p.stats.step_ratio; },
                              "popped / reached.");
 
-  py::class_<dgpc::GeodesicPolarSolver>(m, "Solver", py::module_local(), "Reusable solver: a query costs what it touches.")
+  py::class_<LockedSolver>(m, "Solver", py::module_local(),
+                           "Reusable solver: a query costs what it touches. Threads may share one; "
+                           "their queries then run one at a time.")
       .def(py::init<const dgpc::Mesh&>(), "mesh"_a, py::keep_alive<1, 2>(), "Solver over `mesh` (kept alive).")
       .def(
           "compute",
-          [](dgpc::GeodesicPolarSolver& solver, std::optional<int> vertex,
+          [](LockedSolver& locked, std::optional<int> vertex,
              std::optional<std::tuple<int, int, double>> edge, std::optional<int> face, std::optional<Doubles> point,
              std::optional<Doubles> direction, double max_distance, double eps, bool cover_faces) {
             dgpc::GeodesicPolarOptions options;
@@ -176,7 +187,8 @@ Raises ValueError naming the face or vertex at fault.)")
             if (direction) options.direction = to_vec3(*direction, "direction");
             const dgpc::Source source = make_source(vertex, edge, face, point);
             py::gil_scoped_release release;
-            return solver.compute(source, options);
+            const std::lock_guard<std::mutex> lock(locked.mutex);  // the solver's scratch is not shareable
+            return locked.solver.compute(source, options);
           },
           "vertex"_a = py::none(), "edge"_a = py::none(), "face"_a = py::none(), "point"_a = py::none(),
           "direction"_a = py::none(), "max_distance"_a = dgpc::GeodesicPolarOptions{}.max_distance,

@@ -239,3 +239,54 @@ def test_attribute_of_another_kind_is_not_replaced(scene):
     with pytest.raises(RuntimeError, match="attribute 'Decal_distance' already exists as INT on POINT"):
         stamp(size=1.0, base="CURSOR")
     assert obj.data.attributes["Decal_distance"].data_type == "INT"
+    # Refused before anything was written.
+    assert "Decal" not in obj.data.uv_layers and "Decal_distortion" not in obj.data.attributes
+
+
+def test_scaled_and_mirrored_objects_get_world_sized_upright_decals(scene):
+    for scale in ((2.0, 2.0, 1.0), (-1.0, 1.0, 1.0), (1.0, 0.5, 3.0)):
+        bpy.ops.wm.read_factory_settings(use_empty=True)
+        addon_utils.enable("dgpc_decal", default_set=False)
+        obj = grid_object(n=8, h=0.25)
+        obj.scale = scale
+        bpy.context.view_layer.update()
+        bpy.context.scene.cursor.location = obj.matrix_world @ __import__("mathutils").Vector((1.0, 1.0, 0.0))
+        assert stamp(size=1.0, base="CURSOR") == {"FINISHED"}
+        uv = corner_uvs(obj.data, "Decal")
+        xyz, _ = corner_positions(obj.data)
+        world = np.array([tuple(obj.matrix_world @ __import__("mathutils").Vector(tuple(p))) for p in xyz])
+        covered = uv[:, 0] != -1.0
+        c = np.array(bpy.context.scene.cursor.location)
+        # Seen from the face's front (+Z, Blender flips normals of mirrored objects),
+        # u follows world +x and v world +y, at world scale.
+        np.testing.assert_allclose(uv[covered], 0.5 + (world[covered, :2] - c[:2]) / 1.0, atol=1e-5)
+        r = point_values(obj.data, "Decal_distance")
+        assert set(np.unique(r[r < 0])) <= {-1.0}
+    addon_utils.disable("dgpc_decal", default_set=False)
+
+
+def test_view_up_along_the_normal_falls_back(scene):
+    from dgpc_decal import core, stamping
+
+    obj = grid_object(n=4, h=0.5)
+    request = stamping.StampRequest(core.StampSettings(size=1.0, up=(0.0, 0.0, 1.0), up_is_hint=True),
+                                    base="POINT", point=(1.0, 1.0, 0.0))
+    stamping.stamp_object(obj, request)  # looking straight down: up falls back to +Y
+    strict = stamping.StampRequest(core.StampSettings(size=1.0, up=(0.0, 0.0, 1.0)), base="POINT",
+                                   point=(1.0, 1.0, 0.0))
+    with pytest.raises(ValueError, match="parallel to the surface normal"):
+        stamping.stamp_object(obj, strict)
+
+
+def test_shared_materials_are_not_changed_for_other_objects(scene, tmp_path):
+    from dgpc_decal import material
+
+    a = grid_object(n=2, name="A")
+    b = grid_object(n=2, name="B")
+    shared = bpy.data.materials.new("Shared")
+    a.data.materials.append(shared)
+    b.data.materials.append(shared)
+    image = bpy.data.images.new("img", 4, 4)
+    material.add_decal_layer(a, image, "Decal")
+    assert a.material_slots[0].material is not shared
+    assert b.material_slots[0].material is shared and shared.node_tree is None

@@ -66,6 +66,17 @@ def test_errors_exit_non_zero_with_one_line(scene, capsys, args, message):
     assert len(err) == 1 and err[0].startswith("stamp_decal: error:") and message in err[0]
 
 
+def test_bad_batch_files_fail_in_one_line(scene, tmp_path, capsys):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"jobs": [1, 2]}')
+    for path in (str(tmp_path / "missing.json"), str(bad)):
+        with pytest.raises(SystemExit) as exit_info:
+            stamp_decal.main(["--batch", path])
+        assert exit_info.value.code == 1
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith("stamp_decal: error:")
+
+
 def test_usage_errors(scene):
     with pytest.raises(SystemExit) as exit_info:
         stamp_decal.main(["--object", "Grid", "--size", "1"])

@@ -156,6 +156,11 @@ def test_native_module_errors_say_how_to_build(monkeypatch):
         raise ImportError(f"No module named '{name}'")
 
     monkeypatch.setattr(native.importlib, "import_module", missing)
+    # A module for another Python sits in the folder but Python looks for its own tag.
+    monkeypatch.setattr(native.glob, "glob", lambda pattern: ["/x/_dgpc.cpython-312-x86_64-linux-gnu.so"])
+    with pytest.raises(ImportError, match=r"_dgpc.cpython-312-x86_64-linux-gnu.so was built for another Python"):
+        native.load()
+    monkeypatch.setattr(native.glob, "glob", lambda pattern: [])
     with pytest.raises(ImportError, match="native module is missing from the add-on; build it with"):
         native.load()
 

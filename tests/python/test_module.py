@@ -94,6 +94,24 @@ def test_decal_uv_matches_the_formula(quad_grid):
     assert decal["folded"].dtype == bool and not decal["folded"].any()
 
 
+def test_threads_share_a_solver():
+    positions, offsets, corners = grid(60, 60, 0.1)
+    solver = _dgpc.Solver(_dgpc.Mesh(positions, offsets, corners))
+    expected = solver.compute(vertex=1830).distance
+    results = [None] * 4
+
+    def work(k):
+        results[k] = solver.compute(vertex=1830).distance
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for r in results:
+        np.testing.assert_array_equal(r, expected)
+
+
 def test_threads_share_a_mesh():
     positions, offsets, corners = grid(60, 60, 0.1)
     mesh = _dgpc.Mesh(positions, offsets, corners)
