@@ -27,16 +27,31 @@ std::string lower_extension(const std::string& path) {
 
 // tinyobjloader's number parser can be one unit in the last place off, so the
 // `v` records are read again with the correctly rounded std::from_chars. The
-// structure (faces, groups, negative indices) stays tinyobjloader's.
+// structure (faces, groups, negative indices) stays tinyobjloader's, but it drops
+// faces of fewer than 3 vertices silently, which would renumber every later face:
+// those are refused here, naming the line.
 void reread_coordinates(const std::string& path, std::vector<glm::dvec3>& positions) {
   std::ifstream in(path, std::ios::binary);
   std::vector<glm::dvec3> exact;
   exact.reserve(positions.size());
   std::string line;
+  int line_no = 0, face = 0;
   while (std::getline(in, line)) {
+    ++line_no;
     const char* p = line.data();
     const char* end = p + line.size();
     while (p < end && (*p == ' ' || *p == '\t')) ++p;
+    if (end - p >= 1 && p[0] == 'f' && (end - p == 1 || p[1] == ' ' || p[1] == '\t')) {
+      std::istringstream tokens(std::string(p + 1, end));
+      std::string token;
+      int count = 0;
+      while (tokens >> token && token[0] != '#') ++count;
+      if (count < 3)
+        throw InvalidInput(path + ":" + std::to_string(line_no) + ": face " + std::to_string(face) + " has " +
+                           std::to_string(count) + " vertices; a face needs at least 3");
+      ++face;
+      continue;
+    }
     if (end - p < 2 || p[0] != 'v' || (p[1] != ' ' && p[1] != '\t')) continue;
     ++p;
     glm::dvec3 xyz(0.0);

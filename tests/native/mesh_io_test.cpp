@@ -48,6 +48,8 @@ TEST(MeshIo, ErrorsNameTheFileAndLine) {
   expect_invalid([] { read_mesh(write_temp("short.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n")); },
                  "face 0 lists fewer than 3 vertices");
   expect_invalid([] { read_mesh(write_temp("head.off", "PLY\n")); }, "missing OFF header");
+  expect_invalid([] { read_mesh(write_temp("line.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2\n")); },
+                 "line.obj:5: face 1 has 2 vertices");
 }
 
 }  // namespace
