@@ -183,10 +183,10 @@ def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: Stamp
         source = {"vertex": int(base.vertex)}
     elif base.point is not None:
         hit = entry.nearest(np.asarray(base.point, dtype=float))
-        if hit["kind"] == "vertex":
-            source = {"vertex": hit["vertex"]}
+        if hit["kind"] == "vertex":  # the face hint keeps the picked side of a bow-tie or fin
+            source = {"vertex": hit["vertex"], "face": hit["face"]}
         elif hit["kind"] == "edge":
-            source = {"edge": hit["edge"]}
+            source = {"edge": hit["edge"], "face": hit["face"]}
         else:
             source = {"face": hit["face"], "point": hit["point"]}
     else:

@@ -79,10 +79,12 @@ dgpc::Mesh make_mesh(const py::array& positions, const py::array& face_offsets, 
 
 dgpc::Source make_source(std::optional<int> vertex, std::optional<std::tuple<int, int, double>> edge,
                          std::optional<int> face, std::optional<Doubles> point) {
-  const int given = vertex.has_value() + edge.has_value() + face.has_value();
-  if (given != 1) throw dgpc::InvalidInput("give exactly one of vertex=, edge=(a, b, t), face= (with point=)");
-  if (vertex) return dgpc::Source::at_vertex(*vertex);
-  if (edge) return dgpc::Source::on_edge(std::get<0>(*edge), std::get<1>(*edge), std::get<2>(*edge));
+  // face= alongside vertex= or edge= is the optional hint of the face the point was picked on.
+  if (vertex.has_value() + edge.has_value() != 1 && !(face && !vertex && !edge))
+    throw dgpc::InvalidInput("give exactly one of vertex=, edge=(a, b, t), face= (with point=)");
+  const int hint = face.value_or(-1);
+  if (vertex) return dgpc::Source::at_vertex(*vertex, hint);
+  if (edge) return dgpc::Source::on_edge(std::get<0>(*edge), std::get<1>(*edge), std::get<2>(*edge), hint);
   if (!point) throw dgpc::InvalidInput("a face source needs point=(x, y, z)");
   return dgpc::Source::on_face(*face, to_vec3(*point, "point"));
 }
@@ -90,9 +92,11 @@ dgpc::Source make_source(std::optional<int> vertex, std::optional<std::tuple<int
 py::dict source_dict(const dgpc::Source& s) {
   switch (s.kind) {
     case dgpc::Source::Kind::Vertex:
-      return py::dict("kind"_a = "vertex", "vertex"_a = s.vertex);
+      return s.face >= 0 ? py::dict("kind"_a = "vertex", "vertex"_a = s.vertex, "face"_a = s.face)
+                         : py::dict("kind"_a = "vertex", "vertex"_a = s.vertex);
     case dgpc::Source::Kind::Edge:
-      return py::dict("kind"_a = "edge", "edge"_a = py::make_tuple(s.edge_a, s.edge_b, s.t));
+      return s.face >= 0 ? py::dict("kind"_a = "edge", "edge"_a = py::make_tuple(s.edge_a, s.edge_b, s.t), "face"_a = s.face)
+                         : py::dict("kind"_a = "edge", "edge"_a = py::make_tuple(s.edge_a, s.edge_b, s.t));
     case dgpc::Source::Kind::Face:
       break;
   }
@@ -194,7 +198,8 @@ Raises ValueError naming the face or vertex at fault.)")
           "direction"_a = py::none(), "max_distance"_a = dgpc::GeodesicPolarOptions{}.max_distance,
           "eps"_a = dgpc::GeodesicPolarOptions{}.eps, "cover_faces"_a = dgpc::GeodesicPolarOptions{}.cover_faces,
           R"(Geodesic polar coordinates around one source: vertex=K, edge=(a, b, t) for (1-t)*a + t*b,
-or face=F with point=(x, y, z) on it. direction=(x, y, z) puts theta = 0 along it (projected).
+or face=F with point=(x, y, z) on it. With vertex= or edge=, face=F names the face the point was
+picked on: at a bow-tie vertex or a non-manifold edge it picks that face's side. direction=(x, y, z) puts theta = 0 along it (projected).
 Vertices beyond max_distance get values but are not expanded; cover_faces=True also completes
 every face reaching into the radius. Returns PolarCoordinates. Raises ValueError on bad input.)");
 

@@ -66,14 +66,24 @@ int oriented_prev(const Mesh& mesh, int c) {
 }
 
 // === Vertex source: the polar map of [WW94], angles scaled by 2*pi / sum.
-LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options) {
+// The node of vertex v on the side of `face_hint` (its fan holding that face), or
+// node v, the fan of v's lowest-index face. They differ only at split vertices.
+int vertex_node(const Mesh& mesh, int v, int face_hint) {
+  if (face_hint >= 0 && face_hint < mesh.n_faces())
+    for (int c = mesh.face_begin(face_hint); c < mesh.face_end(face_hint); ++c)
+      if (mesh.corner_vertex(c) == v) return mesh.corner_node(c);
+  return v;
+}
+
+LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options, int face_hint = -1) {
   LocalMap map;
-  map.resolved = Source::at_vertex(v);
-  map.frozen_source = v;
-  map.seeds.push_back({v, 0.0, 0.0});
+  const int node = vertex_node(mesh, v, face_hint);
+  map.resolved = Source::at_vertex(v, face_hint);
+  map.frozen_source = node;
+  map.seeds.push_back({node, 0.0, 0.0});
   const dvec3 s = mesh.position(v);
-  const int* fan = mesh.node_corners_begin(v);
-  const int m = mesh.node_degree(v);
+  const int* fan = mesh.node_corners_begin(node);
+  const int m = mesh.node_degree(node);
   if (m == 0) return map;  // isolated vertex: only the source itself is reached
 
   // Corner angles and normals of the fan's faces, in internal orientation.
@@ -90,7 +100,7 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
     angle_sum += corner_angle[t];
     vertex_normal += corner_angle[t] * face_unit_normal[t];
   }
-  const bool closed = !mesh.node_is_boundary(v);
+  const bool closed = !mesh.node_is_boundary(node);
   double scale = 1.0;
   if (angle_sum > 0.0 && (closed || angle_sum > kTwoPi)) scale = kTwoPi / angle_sum;
 
@@ -117,9 +127,10 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
     }
   }
 
-  // Base direction. The default is the vertex after v in v's lowest-index face,
-  // in the caller's order; that face also fixes the caller's orientation.
-  const int ref_corner = *mesh.vertex_corners_begin(v);
+  // Base direction. The default is the vertex after v in v's lowest-index face
+  // (of this fan), in the caller's order; that face also fixes the caller's orientation.
+  const int ref_corner = *std::find_if(mesh.vertex_corners_begin(v), mesh.vertex_corners_end(v),
+                                       [&](int c) { return mesh.corner_node(c) == node; });
   const bool ref_flipped = mesh.is_flipped(mesh.corner_face(ref_corner));
   map.mirror = ref_flipped;
   const int ref_sector = static_cast<int>(std::find(fan, fan + m, ref_corner) - fan);
@@ -170,7 +181,7 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
     }
   }
   for (Seed& seed : map.seeds)
-    if (seed.node != v) seed.theta = wrap_angle(seed.theta - theta0);
+    if (seed.node != node) seed.theta = wrap_angle(seed.theta - theta0);
   map.frame = make_frame(e1, normal, ref_flipped);
   return map;
 }
@@ -188,7 +199,7 @@ std::vector<int> edge_corners(const Mesh& mesh, int a, int b) {
 }
 
 // === Edge source: the isometric hinge map of the one or two faces on the edge.
-LocalMap edge_map(const Mesh& mesh, int a, int b, double t, const GeodesicPolarOptions& options) {
+LocalMap edge_map(const Mesh& mesh, int a, int b, double t, const GeodesicPolarOptions& options, int face_hint = -1) {
   const int n = mesh.n_vertices();
   if (a < 0 || a >= n || b < 0 || b >= n)
     throw InvalidInput("edge source (" + std::to_string(a) + ", " + std::to_string(b) +
@@ -198,16 +209,18 @@ LocalMap edge_map(const Mesh& mesh, int a, int b, double t, const GeodesicPolarO
   const std::vector<int> reps = edge_corners(mesh, a, b);
   if (a == b || reps.empty())
     throw InvalidInput("vertices " + std::to_string(a) + " and " + std::to_string(b) + " share no edge");
-  if (t <= options.snap_tolerance) return vertex_map(mesh, a, options);
-  if (t >= 1.0 - options.snap_tolerance) return vertex_map(mesh, b, options);
+  if (t <= options.snap_tolerance) return vertex_map(mesh, a, options, face_hint);
+  if (t >= 1.0 - options.snap_tolerance) return vertex_map(mesh, b, options, face_hint);
 
   const dvec3 pa = mesh.position(a), pb = mesh.position(b);
   const double length = glm::length(pb - pa);
-  if (!(length > 0.0)) return vertex_map(mesh, a, options);  // coincident endpoints: the point is a vertex
+  if (!(length > 0.0)) return vertex_map(mesh, a, options, face_hint);  // coincident endpoints: a vertex
 
   LocalMap map;
-  map.resolved = Source::on_edge(a, b, t);
-  const int ref = reps.front();  // lowest-index face on the edge
+  map.resolved = Source::on_edge(a, b, t, face_hint);
+  // The hinted face's side of the edge, else the lowest-index face on it.
+  const auto hinted = std::find_if(reps.begin(), reps.end(), [&](int c) { return mesh.corner_face(c) == face_hint; });
+  const int ref = hinted != reps.end() ? *hinted : reps.front();
   std::vector<int> hinge{ref};
   if (mesh.edge_twin(ref) >= 0) hinge.push_back(mesh.edge_twin(ref));
 
@@ -259,7 +272,7 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
     int best = 0;
     for (int k = 1; k < size; ++k)
       if (glm::length(pos(k) - point) < glm::length(pos(best) - point)) best = k;
-    return vertex_map(mesh, mesh.corner_vertex(begin + best), options);
+    return vertex_map(mesh, mesh.corner_vertex(begin + best), options, f);
   }
   const dvec3 normal = plane.normal, e1 = plane.e1, e2 = plane.e2;
   double planarity = 0.0;
@@ -272,8 +285,8 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
 
   // Snap to a vertex, then to an edge, within a tolerance relative to the local edge length.
   const Source snapped = snap_face_point(mesh, f, plane.lift(p), options.snap_tolerance);
-  if (snapped.kind == Source::Kind::Vertex) return vertex_map(mesh, snapped.vertex, options);
-  if (snapped.kind == Source::Kind::Edge) return edge_map(mesh, snapped.edge_a, snapped.edge_b, snapped.t, options);
+  if (snapped.kind == Source::Kind::Vertex) return vertex_map(mesh, snapped.vertex, options, f);
+  if (snapped.kind == Source::Kind::Edge) return edge_map(mesh, snapped.edge_a, snapped.edge_b, snapped.t, options, f);
   if (!plane.contains(p)) throw InvalidInput("face source point lies outside face " + std::to_string(f));
   const std::vector<glm::dvec2>& q = plane.corners;
 
@@ -308,9 +321,9 @@ LocalMap build_local_map(const Mesh& mesh, const Source& source, const GeodesicP
       if (source.vertex < 0 || source.vertex >= mesh.n_vertices())
         throw InvalidInput("source vertex " + std::to_string(source.vertex) + " is out of range for " +
                            std::to_string(mesh.n_vertices()) + " vertices");
-      return vertex_map(mesh, source.vertex, options);
+      return vertex_map(mesh, source.vertex, options, source.face);
     case Source::Kind::Edge:
-      return edge_map(mesh, source.edge_a, source.edge_b, source.t, options);
+      return edge_map(mesh, source.edge_a, source.edge_b, source.t, options, source.face);
     case Source::Kind::Face:
       return face_map(mesh, source.face, source.point, options);
   }

@@ -19,7 +19,7 @@ Source snap_face_point(const Mesh& mesh, int face, const glm::dvec3& point, doub
   auto length = [&](int k) { return glm::length(pos(k + 1) - pos(k)); };  // edge k -> k+1
   for (int k = 0; k < size; ++k) {
     const double local = std::min(length(k), length(k + size - 1));
-    if (glm::length(point - pos(k)) <= tolerance * local) return Source::at_vertex(mesh.corner_vertex(begin + k));
+    if (glm::length(point - pos(k)) <= tolerance * local) return Source::at_vertex(mesh.corner_vertex(begin + k), face);
   }
   for (int k = 0; k < size; ++k) {
     const glm::dvec3 a = pos(k), ab = pos(k + 1) - a;
@@ -27,7 +27,7 @@ Source snap_face_point(const Mesh& mesh, int face, const glm::dvec3& point, doub
     if (!(len2 > 0.0)) continue;
     const double u = std::clamp(glm::dot(point - a, ab) / len2, 0.0, 1.0);
     if (glm::length(point - (a + u * ab)) <= tolerance * std::sqrt(len2))
-      return Source::on_edge(mesh.corner_vertex(begin + k), mesh.corner_vertex(begin + (k + 1) % size), u);
+      return Source::on_edge(mesh.corner_vertex(begin + k), mesh.corner_vertex(begin + (k + 1) % size), u, face);
   }
   return Source::on_face(face, point);
 }

@@ -434,6 +434,46 @@ TEST(Defects, FinFlippedFaceAndBowTieStayExactOnTheCleanSide) {
   }
 }
 
+TEST(Defects, FaceHintPicksTheSideOfAFin) {
+  // The fin of grid_with_fin() moved to face 0, on the grid's interior edge (24, 25):
+  // without a hint the vertex's lowest-index face (the fin) decides; with one, the grid.
+  const Arrays grid = grid_with_fin();
+  Arrays a;
+  a.positions = grid.positions;
+  a.face_offsets = {0};
+  const int n_faces = static_cast<int>(grid.face_offsets.size()) - 1;
+  for (int f : {n_faces - 1}) {
+    for (int c = grid.face_offsets[f]; c < grid.face_offsets[f + 1]; ++c) a.face_vertices.push_back(grid.face_vertices[c]);
+    a.face_offsets.push_back(static_cast<int>(a.face_vertices.size()));
+  }
+  for (int f = 0; f + 1 < n_faces; ++f) {
+    for (int c = grid.face_offsets[f]; c < grid.face_offsets[f + 1]; ++c) a.face_vertices.push_back(grid.face_vertices[c]);
+    a.face_offsets.push_back(static_cast<int>(a.face_vertices.size()));
+  }
+  const Mesh mesh = make_mesh(a);
+  EXPECT_LE(geodesic_polar(mesh, Source::at_vertex(24)).vertices.size(), 3u);
+  int grid_face = -1;  // a grid face on the edge (24, 25)
+  for (int f = 1; f < mesh.n_faces() && grid_face < 0; ++f) {
+    int hits = 0;
+    for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c) hits += mesh.corner_vertex(c) == 24 || mesh.corner_vertex(c) == 25;
+    if (hits == 2) grid_face = f;
+  }
+  for (const Source& s : {Source::at_vertex(24, grid_face), Source::on_edge(24, 25, 0.5, grid_face)}) {
+    const PolarCoordinates result = geodesic_polar(mesh, s);
+    EXPECT_EQ(result.vertices.size(), 49u);
+    const glm::dvec3 p = s.kind == Source::Kind::Vertex ? mesh.position(24) : 0.5 * (mesh.position(24) + mesh.position(25));
+    for (size_t k = 0; k < result.vertices.size(); ++k) {
+      const glm::dvec3 d = mesh.position(result.vertices[k]) - p;
+      EXPECT_NEAR(result.distance[k], std::hypot(d.x, d.y), 1e-12);
+    }
+  }
+  // A face point snapped to the vertex keeps its face as the hint.
+  const glm::dvec3 near24 = mesh.position(24) + glm::dvec3(1e-9, 1e-9, 0.0);
+  const Source snapped = snap_face_point(mesh, grid_face, near24, 1e-6);
+  EXPECT_EQ(snapped.kind, Source::Kind::Vertex);
+  EXPECT_EQ(snapped.face, grid_face);
+}
+
 // === Sweep: every fixture, every source kind; all values finite and bounded.
 
 TEST(Sweep, EveryFixtureEverySourceKind) {

@@ -14,21 +14,25 @@ struct Source {
   int edge_a = -1;           // Kind::Edge: the point (1 - t) * a + t * b
   int edge_b = -1;
   double t = 0.0;
-  int face = -1;             // Kind::Face: `point` lies on face `face`
+  int face = -1;             // Kind::Face: `point` lies on face `face`. Kind::Vertex and Kind::Edge:
+                             // optional hint, the face the point was picked on; at a bow-tie
+                             // vertex or a non-manifold edge it chooses that face's side
   glm::dvec3 point{0.0};
 
-  static Source at_vertex(int v) {
+  static Source at_vertex(int v, int face_hint = -1) {
     Source s;
     s.kind = Kind::Vertex;
     s.vertex = v;
+    s.face = face_hint;
     return s;
   }
-  static Source on_edge(int a, int b, double t) {
+  static Source on_edge(int a, int b, double t, int face_hint = -1) {
     Source s;
     s.kind = Kind::Edge;
     s.edge_a = a;
     s.edge_b = b;
     s.t = t;
+    s.face = face_hint;
     return s;
   }
   static Source on_face(int f, const glm::dvec3& p) {
