@@ -81,3 +81,26 @@ def test_usage_errors(scene):
     with pytest.raises(SystemExit) as exit_info:
         stamp_decal.main(["--object", "Grid", "--size", "1"])
     assert exit_info.value.code == 2
+
+
+@pytest.mark.skipif(not os.path.basename(bpy.app.binary_path or "").startswith("blender"),
+                    reason="needs a Blender executable (the bpy module has none)")
+def test_the_command_line_as_pipelines_run_it(scene, tmp_path):
+    import subprocess
+
+    grid_object(n=4, h=0.5)
+    scene_file = str(tmp_path / "scene.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=scene_file)
+    script = os.path.join(SCRIPTS, "stamp_decal.py")
+    out = str(tmp_path / "out.blend")
+    env = dict(os.environ)
+    run = lambda *args: subprocess.run(  # noqa: E731
+        [bpy.app.binary_path, "-b", scene_file, "--factory-startup", "--python-exit-code", "1", "--python", script,
+         "--", *args], capture_output=True, text=True, env=env, timeout=120)
+    ok = run("--object", "Grid", "--vertex", "12", "--size", "1", "--output", out)
+    assert ok.returncode == 0, ok.stderr
+    assert "stamped 'Decal' on Grid" in ok.stdout and os.path.exists(out)
+    bad = run("--object", "Nope", "--vertex", "0", "--size", "1")
+    assert bad.returncode == 1
+    errors = [l for l in bad.stderr.splitlines() if l.startswith("stamp_decal:")]
+    assert errors == ["stamp_decal: error: no object named 'Nope'"]

@@ -230,3 +230,29 @@ def test_docstrings_at_every_def():
                 _dgpc.SurfaceLocator, _dgpc.SurfaceLocator.nearest,
                 _dgpc.decal_uv, _dgpc.decal_right, _dgpc.PolarCoordinates.distance):
         assert obj.__doc__ and len(obj.__doc__) > 20
+
+
+def test_more_input_errors(tri_grid):
+    positions, offsets, corners = tri_grid
+    with pytest.raises(ValueError, match="face_vertices must be 1-dimensional"):
+        _dgpc.Mesh(positions, offsets, corners.reshape(-1, 3))
+    mesh = _dgpc.Mesh(positions, offsets, corners)
+    solver = _dgpc.Solver(mesh)
+    with pytest.raises(ValueError, match="direction must be a finite, non-zero vector"):
+        solver.compute(vertex=40, direction=(0.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match=r"edge source parameter t = 1.5.* is outside \[0, 1\]"):
+        solver.compute(edge=(40, 41, 1.5))
+    with pytest.raises(ValueError, match="face source point is not finite"):
+        solver.compute(face=3, point=(np.nan, 0.0, 0.0))
+    with pytest.raises(ValueError, match="away from the plane of face 3"):
+        solver.compute(face=3, point=(0.3, 0.1, 1.0))
+    with pytest.raises(ValueError, match="face source 999 is out of range"):
+        solver.compute(face=999, point=(0.0, 0.0, 0.0))
+    polar = solver.compute(vertex=40)
+    with pytest.raises(ValueError, match="decal rotation must be finite"):
+        _dgpc.decal_uv(mesh, polar, 1.0, float("inf"))
+    other = _dgpc.Mesh(*grid(2, 2))
+    with pytest.raises(ValueError, match="computed on another mesh"):
+        _dgpc.decal_uv(other, polar, 1.0)
+    with pytest.raises(ValueError, match=r"snap_tolerance must be in \[0, 0.5\)"):
+        _dgpc.nearest_surface_point(mesh, np.zeros(3), 5.0)
