@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import bpy
 import numpy as np
-from mathutils import Vector
+from mathutils import Matrix, Vector
 
 from . import bl_mesh, core
 
@@ -89,9 +89,10 @@ def _stamp(obj, request, vertex, was_edit, context) -> StampReport:
     # whatever the object's scale (also non-uniform or mirrored).
     world = obj.matrix_world
     linear = np.array(world.to_3x3(), dtype=np.float64)
-    offset = np.array(world.translation, dtype=np.float64)
-    positions = arrays.positions.astype(np.float64) @ linear.T + offset
-    arrays = core.MeshArrays(positions, arrays.face_offsets, arrays.corner_vertices)
+    if world != Matrix.Identity(4):  # the common identity case costs nothing
+        offset = np.array(world.translation, dtype=np.float64)
+        positions = arrays.positions.astype(np.float64) @ linear.T + offset
+        arrays = core.MeshArrays(positions, arrays.face_offsets, arrays.corner_vertices)
 
     base = request.base
     if base == "AUTO":
