@@ -94,21 +94,26 @@ def test_decal_uv_matches_the_formula(quad_grid):
     assert decal["folded"].dtype == bool and not decal["folded"].any()
 
 
-def test_threads_share_a_solver():
-    positions, offsets, corners = grid(60, 60, 0.1)
-    solver = _dgpc.Solver(_dgpc.Mesh(positions, offsets, corners))
-    expected = solver.compute(vertex=1830).distance
-    results = [None] * 4
+def in_threads(work, n=4):
+    """Run work() in n threads at once; return their results."""
+    results = [None] * n
 
-    def work(k):
-        results[k] = solver.compute(vertex=1830).distance
+    def run(k):
+        results[k] = work()
 
-    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    threads = [threading.Thread(target=run, args=(k,)) for k in range(n)]
     for t in threads:
         t.start()
     for t in threads:
         t.join()
-    for r in results:
+    return results
+
+
+def test_threads_share_a_solver():
+    positions, offsets, corners = grid(60, 60, 0.1)
+    solver = _dgpc.Solver(_dgpc.Mesh(positions, offsets, corners))
+    expected = solver.compute(vertex=1830).distance
+    for r in in_threads(lambda: solver.compute(vertex=1830).distance):
         np.testing.assert_array_equal(r, expected)
 
 
@@ -116,17 +121,7 @@ def test_threads_share_a_mesh():
     positions, offsets, corners = grid(60, 60, 0.1)
     mesh = _dgpc.Mesh(positions, offsets, corners)
     expected = _dgpc.Solver(mesh).compute(vertex=1830).distance
-    results = [None] * 4
-
-    def work(k):
-        results[k] = _dgpc.Solver(mesh).compute(vertex=1830).distance
-
-    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    for r in results:
+    for r in in_threads(lambda: _dgpc.Solver(mesh).compute(vertex=1830).distance):
         np.testing.assert_array_equal(r, expected)
 
 
