@@ -176,26 +176,25 @@ void Mesh::orient_pieces(const MeshOptions& options) {
                        edge_name(face_vertices_[c], face_vertices_[next_corner(c)]));
   };
 
-  // Patches: flood fill through agreeing edges.
+  // Patches: faces joined through agreeing edges, by union-find in one pass over
+  // the corners (sequential reads, unlike a breadth-first flood on large meshes).
+  std::vector<int> parent(nf);
+  for (int f = 0; f < nf; ++f) parent[f] = f;
+  auto find = [&](int f) {
+    while (parent[f] != f) f = parent[f] = parent[parent[f]];  // path halving
+    return f;
+  };
+  for (int c = 0; c < n_corners(); ++c) {
+    const int t = edge_twin_[c];
+    if (t < c || same_direction(c, t)) continue;  // each agreeing pair once
+    const int a = find(corner_face_[c]), b = find(corner_face_[t]);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the root is the patch's lowest face
+  }
   std::vector<int> patch(nf, -1), queue;
   int n_patches = 0;
-  for (int root = 0; root < nf; ++root) {
-    if (patch[root] >= 0) continue;
-    patch[root] = n_patches;
-    queue.assign(1, root);
-    for (size_t q = 0; q < queue.size(); ++q) {
-      const int f = queue[q];
-      for (int c = face_offsets_[f]; c < face_offsets_[f + 1]; ++c) {
-        const int t = edge_twin_[c];
-        if (t < 0 || same_direction(c, t)) continue;
-        const int g = corner_face_[t];
-        if (patch[g] < 0) {
-          patch[g] = n_patches;
-          queue.push_back(g);
-        }
-      }
-    }
-    ++n_patches;
+  for (int f = 0; f < nf; ++f) {
+    const int root = find(f);
+    patch[f] = root == f ? n_patches++ : patch[root];
   }
 
   // Patch graph over disagreeing edges; patches numbered by their lowest face.
