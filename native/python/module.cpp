@@ -62,8 +62,14 @@ py::array_t<T> array_of(const std::vector<T>& v) {
   return out;
 }
 
-dgpc::Mesh make_mesh(const py::array& positions, const py::array& face_offsets, const py::array& face_vertices,
-                     bool strict) {
+// Any array-like (lists too) becomes an array; the dtype checks below still apply.
+py::array as_array(const py::object& o) { return py::module_::import("numpy").attr("asarray")(o); }
+
+dgpc::Mesh make_mesh(const py::object& positions_in, const py::object& face_offsets_in,
+                     const py::object& face_vertices_in, bool strict) {
+  const py::array positions = as_array(positions_in);
+  const py::array face_offsets = as_array(face_offsets_in);
+  const py::array face_vertices = as_array(face_vertices_in);
   const char kind = positions.dtype().kind();
   if (kind != 'f') throw dgpc::InvalidInput("positions must be float32 or float64, got dtype " +
                                             std::string(py::str(positions.dtype())));
@@ -77,8 +83,24 @@ dgpc::Mesh make_mesh(const py::array& positions, const py::array& face_offsets, 
   return dgpc::Mesh(std::move(xyz), std::move(offsets), std::move(corners), dgpc::MeshOptions{strict});
 }
 
-dgpc::Source make_source(std::optional<int> vertex, std::optional<std::tuple<int, int, double>> edge,
-                         std::optional<int> face, std::optional<Doubles> point) {
+dgpc::Source make_source(std::optional<long long> vertex_in, const py::object& edge_in, std::optional<long long> face_in,
+                         std::optional<Doubles> point) {
+  auto index = [](long long v, const char* name) {
+    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+      throw dgpc::InvalidInput(std::string(name) + " = " + std::to_string(v) + " is out of range");
+    return static_cast<int>(v);
+  };
+  std::optional<int> vertex, face;
+  if (vertex_in) vertex = index(*vertex_in, "vertex");
+  if (face_in) face = index(*face_in, "face");
+  std::optional<std::tuple<int, int, double>> edge;
+  if (!edge_in.is_none()) {
+    const py::sequence seq = py::reinterpret_borrow<py::sequence>(edge_in);
+    if (!py::isinstance<py::sequence>(edge_in) || py::len(seq) != 3)
+      throw dgpc::InvalidInput("edge must be (a, b, t)");
+    edge = std::make_tuple(index(seq[0].cast<long long>(), "edge a"), index(seq[1].cast<long long>(), "edge b"),
+                           seq[2].cast<double>());
+  }
   // face= alongside vertex= or edge= is the optional hint of the face the point was picked on.
   if (vertex.has_value() + edge.has_value() != 1 && !(face && !vertex && !edge))
     throw dgpc::InvalidInput("give exactly one of vertex=, edge=(a, b, t), face= (with point=)");
@@ -181,8 +203,8 @@ Raises ValueError naming the face or vertex at fault.)")
       .def(py::init<const dgpc::Mesh&>(), "mesh"_a, py::keep_alive<1, 2>(), "Solver over `mesh` (kept alive).")
       .def(
           "compute",
-          [](LockedSolver& locked, std::optional<int> vertex,
-             std::optional<std::tuple<int, int, double>> edge, std::optional<int> face, std::optional<Doubles> point,
+          [](LockedSolver& locked, std::optional<long long> vertex, const py::object& edge,
+             std::optional<long long> face, std::optional<Doubles> point,
              std::optional<Doubles> direction, double max_distance, double eps, bool cover_faces) {
             dgpc::GeodesicPolarOptions options;
             options.max_distance = max_distance;

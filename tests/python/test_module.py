@@ -251,3 +251,16 @@ def test_more_input_errors(tri_grid):
         _dgpc.decal_uv(other, polar, 1.0)
     with pytest.raises(ValueError, match=r"snap_tolerance must be in \[0, 0.5\)"):
         _dgpc.nearest_surface_point(mesh, np.zeros(3), 5.0)
+
+
+def test_lists_are_accepted_and_bad_shapes_are_value_errors():
+    positions, offsets, corners = grid(2, 2)
+    mesh = _dgpc.Mesh(positions.tolist(), offsets.tolist(), corners.tolist())
+    solver = _dgpc.Solver(mesh)
+    assert len(solver.compute(vertex=4, point=None).vertices) == 9
+    with pytest.raises(ValueError, match="face_vertices must be an int32 or int64 array"):
+        _dgpc.Mesh(positions.tolist(), offsets.tolist(), [float(c) for c in corners])
+    with pytest.raises(ValueError, match=r"edge must be \(a, b, t\)"):
+        solver.compute(edge=(1, 2))
+    with pytest.raises(ValueError, match="vertex = 1099511627776 is out of range"):
+        solver.compute(vertex=2**40)
