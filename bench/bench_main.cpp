@@ -17,6 +17,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "dgpc/exp_map.h"
 #include "dgpc/geodesic_polar.h"
 #include "dgpc/graph_distance.h"
 #include "dgpc/mesh.h"
@@ -83,28 +84,34 @@ double time_ms(const std::function<void()>& body) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// DGPC and Dijkstra alternate, so that machine drift hits both alike and
-// their ratio stays meaningful; each gets a warm-up run first.
+// The methods alternate, so that machine drift hits all alike and their
+// ratios stay meaningful; each gets a warm-up run first.
 void run(const std::string& name, const Mesh& mesh, int source, double radius, int repeat) {
   dgpc::GeodesicPolarSolver solver(mesh);
+  dgpc::ExpMapSolver expmap(mesh);
   dgpc::GraphDistanceSolver graph(mesh);
   dgpc::GeodesicPolarOptions options;
   options.max_distance = radius;
-  dgpc::PolarCoordinates polar;
+  dgpc::PolarCoordinates polar, exp;
   dgpc::GraphDistances plain;
   auto run_dgpc = [&] { polar = solver.compute(dgpc::Source::at_vertex(source), options); };
+  auto run_exp = [&] { exp = expmap.compute(dgpc::Source::at_vertex(source), options); };
   auto run_plain = [&] { plain = graph.compute(source, radius); };
   run_dgpc();
+  run_exp();
   run_plain();
-  std::vector<double> t_dgpc, t_plain;
+  std::vector<double> t_dgpc, t_exp, t_plain;
   for (int k = 0; k < repeat; ++k) {
     t_dgpc.push_back(time_ms(run_dgpc));
+    t_exp.push_back(time_ms(run_exp));
     t_plain.push_back(time_ms(run_plain));
   }
-  const double a = median(t_dgpc), b = median(t_plain);
+  const double a = median(t_dgpc), b = median(t_plain), e = median(t_exp);
   const std::string r = std::isinf(radius) ? "inf" : std::to_string(radius);
   std::printf("dgpc,%s,%d,%s,%zu,%.3f,%.0f,%.4f\n", name.c_str(), mesh.n_vertices(), r.c_str(), polar.vertices.size(),
               a, polar.vertices.size() / a, polar.stats.step_ratio);
+  std::printf("expmap,%s,%d,%s,%zu,%.3f,%.0f,%.4f\n", name.c_str(), mesh.n_vertices(), r.c_str(), exp.vertices.size(),
+              e, exp.vertices.size() / e, exp.stats.step_ratio);
   std::printf("dijkstra,%s,%d,%s,%zu,%.3f,%.0f,%.4f\n", name.c_str(), mesh.n_vertices(), r.c_str(),
               plain.vertices.size(), b, plain.vertices.size() / b, static_cast<double>(plain.popped) / plain.vertices.size());
   std::fflush(stdout);

@@ -6,6 +6,7 @@ add_library(dgpc STATIC
   src/geodesic_polar.cpp
   src/graph_distance.cpp
   src/fan_cache.cpp
+  src/exp_map.cpp
   src/sources.cpp
   src/uv.cpp
   src/nearest.cpp

@@ -235,17 +235,7 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
 }
 
 PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const GeodesicPolarOptions& options) {
-  if (!(options.eps >= 0.0) || !std::isfinite(options.eps))
-    throw InvalidInput("eps must be finite and >= 0, got " + std::to_string(options.eps));
-  if (!(options.max_distance > 0.0))
-    throw InvalidInput("max_distance must be > 0, got " + std::to_string(options.max_distance));
-  if (!(options.snap_tolerance >= 0.0 && options.snap_tolerance < 0.5))
-    throw InvalidInput("snap_tolerance must be in [0, 0.5), got " + std::to_string(options.snap_tolerance));
-  if (options.direction) {
-    const glm::dvec3& d = *options.direction;
-    if (!(std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z)) || glm::length(d) == 0.0)
-      throw InvalidInput("direction must be a finite, non-zero vector");
-  }
+  detail::validate_options(options);
 
   reset();
   max_distance_ = options.max_distance;

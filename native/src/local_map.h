@@ -31,4 +31,8 @@ LocalMap build_local_map(const Mesh& mesh, const Source& source, const GeodesicP
 /// theta wrapped into [0, 2*pi).
 double wrap_angle(double theta);
 
+/// \throws InvalidInput naming the option out of range (eps, max_distance,
+///   snap_tolerance, direction).
+void validate_options(const GeodesicPolarOptions& options);
+
 }  // namespace dgpc::detail
