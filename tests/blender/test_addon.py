@@ -1,12 +1,12 @@
 """The add-on end to end in background Blender (Debian's 3.4 and PyPI's bpy 4.x)."""
 
 import math
-import os
 
 import bpy  # first: the bpy module puts addon_utils on sys.path
 import addon_utils  # noqa: E402
 import numpy as np
 import pytest
+from mathutils import Vector
 
 from conftest import add_object, corner_positions, corner_uvs, grid_object, point_values
 
@@ -250,11 +250,11 @@ def test_scaled_and_mirrored_objects_get_world_sized_upright_decals(scene):
         obj = grid_object(n=8, h=0.25)
         obj.scale = scale
         bpy.context.view_layer.update()
-        bpy.context.scene.cursor.location = obj.matrix_world @ __import__("mathutils").Vector((1.0, 1.0, 0.0))
+        bpy.context.scene.cursor.location = obj.matrix_world @ Vector((1.0, 1.0, 0.0))
         assert stamp(size=1.0, base="CURSOR") == {"FINISHED"}
         uv = corner_uvs(obj.data, "Decal")
         xyz, _ = corner_positions(obj.data)
-        world = np.array([tuple(obj.matrix_world @ __import__("mathutils").Vector(tuple(p))) for p in xyz])
+        world = np.array([tuple(obj.matrix_world @ Vector(tuple(p))) for p in xyz])
         covered = uv[:, 0] != -1.0
         c = np.array(bpy.context.scene.cursor.location)
         # Seen from the face's front (+Z, Blender flips normals of mirrored objects),
