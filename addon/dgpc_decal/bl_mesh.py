@@ -41,23 +41,36 @@ def selected_vertices(mesh) -> np.ndarray:
     return np.flatnonzero(sel)
 
 
+def _uv_layer_problem(mesh, name: str) -> str | None:
+    """Why the UV layer `name` cannot be written, or None."""
+    if mesh.uv_layers.get(name) is not None:
+        return None
+    if name in mesh.attributes:
+        return f"'{name}' is already a non-UV attribute of the mesh; choose another UV layer name"
+    if len(mesh.uv_layers) >= 8:
+        return f"cannot add UV layer '{name}': the mesh already has the maximum of 8 UV maps"
+    return None
+
+
+def _attribute_problem(mesh, name: str, data_type: str, domain: str) -> str | None:
+    """An attribute `name` of another type or domain belongs to the user: why it is refused, or None."""
+    attr = mesh.attributes.get(name)
+    if attr is not None and (attr.data_type != data_type or attr.domain != domain):
+        return (f"attribute '{name}' already exists as {attr.data_type} on {attr.domain}; "
+                "choose another UV layer name to stamp")
+    return None
+
+
 def check_names(mesh, uv_layer: str, color_name: str | None, point_names: tuple) -> None:
     """Refuse, before anything is written, names that belong to the user's data
     of another kind, and a UV map that cannot be added."""
-    layers = mesh.uv_layers
-    if layers.get(uv_layer) is None:
-        if uv_layer in mesh.attributes:
-            raise ValueError(f"'{uv_layer}' is already a non-UV attribute of the mesh; choose another UV layer name")
-        if len(layers) >= 8:
-            raise ValueError(f"cannot add UV layer '{uv_layer}': the mesh already has the maximum of 8 UV maps")
-    wanted = [(n, "FLOAT", "POINT") for n in point_names]
+    problems = [_uv_layer_problem(mesh, uv_layer)]
+    problems += [_attribute_problem(mesh, n, "FLOAT", "POINT") for n in point_names]
     if color_name is not None:
-        wanted.append((color_name, "FLOAT_COLOR", "CORNER"))
-    for name, data_type, domain in wanted:
-        attr = mesh.attributes.get(name)
-        if attr is not None and (attr.data_type != data_type or attr.domain != domain):
-            raise ValueError(f"attribute '{name}' already exists as {attr.data_type} on {attr.domain}; "
-                             "choose another UV layer name to stamp")
+        problems.append(_attribute_problem(mesh, color_name, "FLOAT_COLOR", "CORNER"))
+    for problem in problems:
+        if problem:
+            raise ValueError(problem)
 
 
 def write_uv(mesh, name: str, uv: np.ndarray, make_active: bool = False) -> None:
@@ -66,13 +79,12 @@ def write_uv(mesh, name: str, uv: np.ndarray, make_active: bool = False) -> None
     layers = mesh.uv_layers
     previous_active = layers.active.name if layers.active else None
     previous_render = next((l.name for l in layers if l.active_render), None)
+    problem = _uv_layer_problem(mesh, name)
+    if problem:
+        raise ValueError(problem)
     layer = layers.get(name)
     if layer is None:
-        if name in mesh.attributes:
-            raise ValueError(f"'{name}' is already a non-UV attribute of the mesh; choose another UV layer name")
         layer = layers.new(name=name, do_init=False)
-        if layer is None:
-            raise ValueError(f"cannot add UV layer '{name}': the mesh already has the maximum number of UV maps")
     flat = np.ascontiguousarray(uv, dtype=np.float32).ravel()
     attr = mesh.attributes.get(layer.name)
     if attr is not None and attr.data_type == "FLOAT2":
@@ -93,15 +105,11 @@ def write_uv(mesh, name: str, uv: np.ndarray, make_active: bool = False) -> None
 def _own_attribute(mesh, name: str, data_type: str, domain: str):
     """The attribute `name` of this type and domain, created if absent. An attribute
     of that name with another type or domain belongs to the user: refuse."""
+    problem = _attribute_problem(mesh, name, data_type, domain)
+    if problem:
+        raise ValueError(problem)
     attr = mesh.attributes.get(name)
-    if attr is None:
-        return mesh.attributes.new(name=name, type=data_type, domain=domain)
-    if attr.data_type != data_type or attr.domain != domain:
-        raise ValueError(
-            f"attribute '{name}' already exists as {attr.data_type} on {attr.domain}; "
-            "choose another UV layer name to stamp"
-        )
-    return attr
+    return attr if attr is not None else mesh.attributes.new(name=name, type=data_type, domain=domain)
 
 
 def write_corner_colors(mesh, name: str, colors: np.ndarray, show: bool = True) -> None:
