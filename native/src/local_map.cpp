@@ -266,8 +266,8 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
 
   double diameter = 0.0;
   for (int k = 0; k < size; ++k) diameter = std::max(diameter, glm::length(pos(k) - o));
-  const PolygonPlane plane = polygon_plane(mesh, f);
-  if (glm::length(plane.normal) == 0.0 || diameter == 0.0) {
+  const PolygonFrame plane = polygon_frame(mesh, f);
+  if (plane.degenerate() || diameter == 0.0) {
     // Zero-area face: no plane to map into. The nearest vertex is the only sound base point.
     int best = 0;
     for (int k = 1; k < size; ++k)
@@ -287,13 +287,14 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
   const Source snapped = snap_face_point(mesh, f, plane.lift(p), options.snap_tolerance);
   if (snapped.kind == Source::Kind::Vertex) return vertex_map(mesh, snapped.vertex, options, f);
   if (snapped.kind == Source::Kind::Edge) return edge_map(mesh, snapped.edge_a, snapped.edge_b, snapped.t, options, f);
-  if (!plane.contains(p)) throw InvalidInput("face source point lies outside face " + std::to_string(f));
-  const std::vector<glm::dvec2>& q = plane.corners;
+  if (!polygon_contains(size, [&](int k) { return plane.flat(pos(k)); }, p))
+    throw InvalidInput("face source point lies outside face " + std::to_string(f));
 
   LocalMap map;
-  map.resolved = Source::on_face(f, o + p.x * e1 + p.y * e2);
+  map.resolved = Source::on_face(f, plane.lift(p));
   for (int k = 0; k < size; ++k) {
-    const double x = q[k].x - p.x, y = q[k].y - p.y;
+    const glm::dvec2 q = plane.flat(pos(k));
+    const double x = q.x - p.x, y = q.y - p.y;
     map.seeds.push_back({mesh.corner_node(begin + k), std::hypot(x, y), wrap_angle(std::atan2(y, x))});
   }
   map.mirror = mesh.is_flipped(f);

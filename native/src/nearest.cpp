@@ -56,19 +56,10 @@ glm::dvec3 closest_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const g
 glm::dvec3 closest_on_polygon(const Mesh& mesh, int f, const glm::dvec3& p) {
   const int b = mesh.face_begin(f), n = mesh.face_size(f);
   auto pos = [&](int k) -> const glm::dvec3& { return mesh.position(mesh.corner_vertex(b + k)); };
-  const glm::dvec3 normal_raw = mesh.face_normal(f);
-  const double len = glm::length(normal_raw);
-  if (len > 0.0) {
-    const glm::dvec3 normal = normal_raw / len, o = pos(0);
-    glm::dvec3 e1 = pos(1) - o;
-    e1 -= glm::dot(e1, normal) * normal;
-    if (glm::length(e1) > 0.0) {
-      e1 = glm::normalize(e1);
-      const glm::dvec3 e2 = glm::cross(normal, e1);
-      auto flat = [&](const glm::dvec3& x) { return glm::dvec2(glm::dot(x - o, e1), glm::dot(x - o, e2)); };
-      const glm::dvec2 q = flat(p);
-      if (detail::polygon_contains(n, [&](int k) { return flat(pos(k)); }, q)) return o + q.x * e1 + q.y * e2;
-    }
+  const detail::PolygonFrame plane = detail::polygon_frame(mesh, f);
+  if (!plane.degenerate()) {
+    const glm::dvec2 q = plane.flat(p);
+    if (detail::polygon_contains(n, [&](int k) { return plane.flat(pos(k)); }, q)) return plane.lift(q);
   }
   glm::dvec3 best = pos(0);
   for (int k = 0; k < n; ++k) {
