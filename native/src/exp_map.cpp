@@ -111,14 +111,7 @@ PolarCoordinates ExpMapSolver::compute(const Source& source, const GeodesicPolar
         sum += w * (nr.u + glm::dvec2(glm::dot(d, nr.t1), glm::dot(d, nr.t2)));
         weights += w;
       };
-      for (const detail::FanTriangle* t = fan.tri_begin; t < fan.tri_end; ++t) {
-        offer(t->next);
-        offer(t->prev);
-      }
-      for (const int* r = fan.poly_begin; r < fan.poly_end; r += 1 + *r) {
-        offer(r[1]);
-        offer(r[*r]);
-      }
+      detail::for_each_edge(mesh_, q, fan, [&](int r, double) { offer(r); });
       nq.u = weights > 0.0 ? sum / weights : nodes_[nq.parent].u;
     }
     nq.state = kDone;
@@ -135,12 +128,7 @@ PolarCoordinates ExpMapSolver::compute(const Source& source, const GeodesicPolar
         heap_.push_or_decrease(r, candidate);
       }
     };
-    for (const detail::FanTriangle* t = fan.tri_begin; t < fan.tri_end; ++t) {
-      relax(t->next, t->to_next);
-      relax(t->prev, t->to_prev);
-    }
-    for (const int* r = fan.poly_begin; r < fan.poly_end; r += 1 + *r)
-      for (const int i : {r[1], r[*r]}) relax(i, glm::length(mesh_.node_position(i) - pq));
+    detail::for_each_edge(mesh_, q, fan, relax);
   }
 
   PolarCoordinates result;

@@ -33,22 +33,14 @@ GraphDistances GraphDistanceSolver::compute(int source_vertex, double max_distan
     const int j = heap_.pop();
     ++result.popped;
     const double uj = distance_[j];
-    const glm::dvec3& pj = m.node_position(j);
-    auto relax = [&](int i, double candidate) {
+    detail::for_each_edge(m, j, fans_.get(j), [&](int i, double length) {
+      const double candidate = uj + length;
       if (candidate < distance_[i]) {
         if (distance_[i] == kInfinity) touched_.push_back(i);
         distance_[i] = candidate;
         if (candidate < max_distance) heap_.push_or_decrease(i, candidate);
       }
-    };
-    const detail::FanCache::Span fan = fans_.get(j);
-    for (const detail::FanTriangle* t = fan.tri_begin; t < fan.tri_end; ++t) {
-      relax(t->next, uj + t->to_next);
-      relax(t->prev, uj + t->to_prev);
-    }
-    // Polygons: their two face edges at j.
-    for (const int* r = fan.poly_begin; r < fan.poly_end; r += 1 + *r)
-      for (const int i : {r[1], r[*r]}) relax(i, uj + glm::length(m.node_position(i) - pj));
+    });
   }
 
   const auto order = detail::nearest_node_per_vertex(m, touched_, mark_, [&](int node) { return distance_[node]; });

@@ -8,6 +8,8 @@
 
 #include <vector>
 
+#include <glm/geometric.hpp>
+
 #include "dgpc/mesh.h"
 
 namespace dgpc::detail {
@@ -63,5 +65,19 @@ class FanCache {
   std::vector<FanTriangle> triangles_;
   std::vector<int> polygons_;
 };
+
+/// Calls f(neighbour, length) for each face edge at `node`: both edges of each
+/// triangle (lengths from the records) and the two edges of each polygon
+/// (measured). An edge between two faces is visited once per face.
+template <class F>
+void for_each_edge(const Mesh& mesh, int node, const FanCache::Span& fan, F&& f) {
+  for (const FanTriangle* t = fan.tri_begin; t < fan.tri_end; ++t) {
+    f(t->next, t->to_next);
+    f(t->prev, t->to_prev);
+  }
+  const glm::dvec3& p = mesh.node_position(node);
+  for (const int* r = fan.poly_begin; r < fan.poly_end; r += 1 + *r)
+    for (const int i : {r[1], r[*r]}) f(i, glm::length(mesh.node_position(i) - p));
+}
 
 }  // namespace dgpc::detail
