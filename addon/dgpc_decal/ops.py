@@ -1,32 +1,25 @@
 """DGPC_OT_stamp_decal: settings -> stamping.stamp_object -> report."""
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, StringProperty
+from bpy.props import BoolProperty
 
 from . import core
-from .props import BASE_ITEMS
+from .props import STAMP_KEYS, StampProperties
 
 
-class DGPC_OT_stamp_decal(bpy.types.Operator):
+class DGPC_OT_stamp_decal(StampProperties, bpy.types.Operator):
     """Stamp a decal UV layer around the 3D cursor or the selected vertex"""
 
     bl_idname = "dgpc.stamp_decal"
     bl_label = "Stamp Decal"
     bl_options = {"REGISTER", "UNDO"}
 
-    size: FloatProperty(name="Size", default=0.5, min=1e-6, soft_max=10.0, unit="LENGTH")
-    rotation: FloatProperty(name="Rotation", default=0.0, subtype="ANGLE")
-    uv_layer: StringProperty(name="UV Layer", default="Decal")
-    write_colors: BoolProperty(name="Distortion Colors", default=True)
-    eps: FloatProperty(name="Eps", default=1e-12, min=0.0, max=1e-3, precision=12)
-    margin: FloatProperty(name="Margin", default=0.05, min=0.0, max=2.0)
-    base: EnumProperty(name="Base Point", items=BASE_ITEMS, default="AUTO")
     make_active: BoolProperty(name="Make Active UV Map", default=False,
                               description="Also make the decal layer the active and render UV map")
 
     def invoke(self, context, event):
         settings = context.scene.dgpc
-        for key in ("size", "rotation", "uv_layer", "write_colors", "eps", "margin", "base"):
+        for key in STAMP_KEYS:
             setattr(self, key, getattr(settings, key))
         return self.execute(context)
 

@@ -10,7 +10,10 @@ BASE_ITEMS = [
 ]
 
 
-class DGPC_Settings(bpy.types.PropertyGroup):
+class StampProperties:
+    """The stamp's settings, declared once: the scene's settings and the
+    operator's redo panel both inherit them."""
+
     size: FloatProperty(name="Size", description="World size of the decal square", default=0.5, min=1e-6,
                         soft_max=10.0, unit="LENGTH")
     rotation: FloatProperty(name="Rotation", description="Counter-clockwise rotation of the image", default=0.0,
@@ -24,3 +27,10 @@ class DGPC_Settings(bpy.types.PropertyGroup):
     margin: FloatProperty(name="Margin", description="Extra radius beyond the decal's half-diagonal",
                           default=0.05, min=0.0, max=2.0)
     base: EnumProperty(name="Base Point", items=BASE_ITEMS, default="AUTO")
+
+
+STAMP_KEYS = tuple(StampProperties.__annotations__)
+
+
+class DGPC_Settings(StampProperties, bpy.types.PropertyGroup):
+    pass

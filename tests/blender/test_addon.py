@@ -21,6 +21,14 @@ def test_enable_disable_round_trip():
     assert hasattr(bpy.types.Scene, "dgpc")
     assert hasattr(bpy.ops.dgpc, "stamp_decal")
     assert "DGPC_PT_main" in dir(bpy.types)
+    # The redo panel and the scene settings carry the same stamp properties.
+    from dgpc_decal.props import STAMP_KEYS
+
+    op_props = bpy.ops.dgpc.stamp_decal.get_rna_type().properties.keys()
+    scene_props = bpy.context.scene.dgpc.bl_rna.properties.keys()
+    for key in STAMP_KEYS:
+        assert key in op_props and key in scene_props, key
+    assert "make_active" in op_props
     addon_utils.disable("dgpc_decal", default_set=False)
     assert not hasattr(bpy.types.Scene, "dgpc")
     assert "DGPC_PT_main" not in dir(bpy.types)
@@ -289,4 +297,6 @@ def test_shared_materials_are_not_changed_for_other_objects(scene, tmp_path):
     image = bpy.data.images.new("img", 4, 4)
     material.add_decal_layer(a, image, "Decal")
     assert a.material_slots[0].material is not shared
-    assert b.material_slots[0].material is shared and shared.node_tree is None
+    assert b.material_slots[0].material is shared
+    # Untouched (Blender 5.0 gives new materials a node tree of their own).
+    assert shared.node_tree is None or not any(n.name.startswith("DGPC") for n in shared.node_tree.nodes)
