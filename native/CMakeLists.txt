@@ -10,6 +10,7 @@ add_library(dgpc STATIC
   src/sources.cpp
   src/uv.cpp
   src/nearest.cpp
+  src/polygon.cpp
 )
 target_include_directories(dgpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(dgpc PUBLIC cxx_std_17)

@@ -1,5 +1,7 @@
 #include "dgpc/detail/fan_cache.h"
 
+#include <algorithm>
+
 #include <glm/geometric.hpp>
 
 namespace dgpc::detail {
@@ -23,6 +25,10 @@ void FanCache::build(int node, Entry& e) {
                                        glm::length(b - a), glm::length(glm::cross(a, b)), glm::dot(a, b)});
       continue;
     }
+    if (const FaceSplit* split = m.face_split(f)) {
+      build_split(c, *split, flip);
+      continue;
+    }
     if (m.face_size(f) == 4) {
       const int ca = onext(c), cb = onext(ca), cc = onext(cb);
       const glm::dvec3 a = m.position(m.corner_vertex(ca)) - p;
@@ -40,6 +46,34 @@ void FanCache::build(int node, Entry& e) {
   e.tri_count = static_cast<int>(triangles_.size()) - e.tri_begin;
   e.quad_count = static_cast<int>(quads_.size()) - e.quad_begin;
   e.poly_count = static_cast<int>(polygons_.size()) - e.poly_begin;
+}
+
+// A split face's record (fan_cache.h): its pieces and sight lines at corner c.
+void FanCache::build_split(int c, const FaceSplit& split, bool flip) {
+  const Mesh& m = mesh_;
+  const int f = m.corner_face(c), begin = m.face_begin(f), size = m.face_size(f);
+  const int k = c - begin;
+  auto node_of = [&](int local) { return m.corner_node(begin + local); };
+  const size_t head = polygons_.size();
+  polygons_.push_back(0);  // -L, filled in below
+  polygons_.push_back(node_of(flip ? (k + size - 1) % size : (k + 1) % size));
+  polygons_.push_back(node_of(flip ? (k + 1) % size : (k + size - 1) % size));
+  const size_t count_at = polygons_.size();
+  polygons_.push_back(0);
+  const int n_pieces = static_cast<int>(split.piece_offsets.size()) - 1;
+  for (int p = 0; p < n_pieces; ++p) {
+    const int* pc = split.piece_corners.data() + split.piece_offsets[p];
+    const int pm = split.piece_offsets[p + 1] - split.piece_offsets[p];
+    const int t = static_cast<int>(std::find(pc, pc + pm, k) - pc);
+    if (t == pm) continue;
+    ++polygons_[count_at];
+    polygons_.push_back(pm - 1);
+    for (int s = 1; s < pm; ++s) polygons_.push_back(node_of(pc[flip ? (t + pm - s) % pm : (t + s) % pm]));
+  }
+  polygons_.push_back(split.sight_offsets[k + 1] - split.sight_offsets[k]);
+  for (int s = split.sight_offsets[k]; s < split.sight_offsets[k + 1]; ++s)
+    polygons_.push_back(node_of(split.sight_corners[s]));
+  polygons_[head] = -static_cast<int>(polygons_.size() - head - 1);
 }
 
 }  // namespace dgpc::detail

@@ -255,9 +255,8 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
         relax(q->c, j, nj, q->a, +1, Geometry{q->l_c, q->l_ac, q->l_a, q->dot_ac, q->cross_ac}, eps, frozen_source);
     }
     const glm::dvec3& pj = mesh_.node_position(j);
-    for (const int* r = fan.poly_begin; r < fan.poly_end; r += 1 + *r) {
-      const int m = *r;
-      const int* others = r + 1;
+    // A convex polygon (j, others[0], ..., others[m-1]), counter-clockwise.
+    auto relax_polygon = [&](const int* others, int m) {
       const int next = others[0], prev = others[m - 1];
       for (int q = 0; q < m; ++q) {
         const int i = others[q];
@@ -271,6 +270,25 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
           const Geometry g{l_ij, glm::length(d - e), glm::length(e), glm::dot(d, e), glm::length(glm::cross(d, e))};
           relax(i, j, nj, k, side, g, eps, frozen_source);
         }
+      }
+    };
+    for (const int* r = fan.poly_begin; r < fan.poly_end; r = detail::next_record(r)) {
+      if (!detail::is_split_record(r)) {
+        relax_polygon(r + 1, *r);
+        continue;
+      }
+      // A non-convex face (fan_cache.h): each convex piece at j as a polygon of
+      // its own, then Dijkstra's update along each sight line. Geodesics that
+      // bend at the face's reflex corners chain these through the corners.
+      const int* x = r + 4;
+      for (int p = 0; p < r[3]; ++p, x += 1 + *x) relax_polygon(x + 1, *x);
+      for (const int* s = x + 1; s < x + 1 + *x; ++s) {
+        const int i = *s;
+        NodeState& ni = nodes_[i];
+        if (i == pa || i == pb || ni.state == kFrozen) continue;
+        const double from_j = nj.distance + glm::length(mesh_.node_position(i) - pj);
+        if (ni.distance > from_j * (1.0 + eps) || (from_j < ni.distance && ni.parent_a == j && ni.parent_b == -1))
+          accept(i, from_j, nj.angle, j, -1);
       }
     }
   }

@@ -111,9 +111,13 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
   for (int t = 0; t < m; ++t) {
     const int c = fan[t];
     const dvec3 a = mesh.position(mesh.corner_vertex(oriented_next(mesh, c))) - s;
-    const int face_size = mesh.face_size(mesh.corner_face(c));
+    const int f = mesh.corner_face(c), face_size = mesh.face_size(f);
+    const FaceSplit* split = mesh.face_split(f);
     int w = oriented_next(mesh, c);
     for (int step = 1; step < face_size; ++step, w = oriented_next(mesh, w)) {
+      // A non-convex face: only the corners v sees inside it. The others are
+      // reached around its reflex corners by the propagation.
+      if (split && !split_sees(*split, c - mesh.face_begin(f), w - mesh.face_begin(f))) continue;
       const dvec3 p = mesh.position(mesh.corner_vertex(w)) - s;
       double fraction = 0.0;
       if (step == face_size - 1) {
@@ -235,7 +239,20 @@ LocalMap edge_map(const Mesh& mesh, int a, int b, double t, const GeodesicPolarO
     dvec3 e2 = safe_normalize(glm::cross(nf, e1));
     if (glm::length(e2) == 0.0) e2 = first_side == dvec3(0.0) ? any_perpendicular(e1) : -first_side;
     if (first_side == dvec3(0.0)) first_side = e2;
+    // A non-convex face: only the corners the point sees inside it (the rest
+    // are reached around its reflex corners).
+    const FaceSplit* split = mesh.face_split(f);
+    std::vector<glm::dvec2> flat;
+    glm::dvec2 at(0.0);
+    if (split) {
+      const PolygonFrame plane = polygon_frame_ccw(mesh, f);
+      flat = flat_corners(mesh, f, plane);
+      at = plane.flat(pa + t * (pb - pa));
+    }
     for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c) {
+      const int k = c - mesh.face_begin(f);
+      if (split && c != rep && c != mesh.next_corner(rep) && !polygon_sees(flat, at, -1, rep - mesh.face_begin(f), k))
+        continue;
       const dvec3 d = mesh.position(mesh.corner_vertex(c)) - pa;
       const double x = glm::dot(d, e1) - t * length, y = glm::dot(d, e2);
       map.seeds.push_back({mesh.corner_node(c), std::hypot(x, y), wrap_angle(std::atan2(y, x))});
@@ -292,7 +309,13 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
 
   LocalMap map;
   map.resolved = Source::on_face(f, plane.lift(p));
+  // A non-convex face: only the corners the point sees inside it (the rest are
+  // reached around its reflex corners).
+  const FaceSplit* split = mesh.face_split(f);
+  const PolygonFrame ccw = polygon_frame_ccw(mesh, f);
+  const std::vector<glm::dvec2> flat = split ? flat_corners(mesh, f, ccw) : std::vector<glm::dvec2>{};
   for (int k = 0; k < size; ++k) {
+    if (split && !polygon_sees(flat, ccw.flat(plane.lift(p)), -1, -1, k)) continue;
     const glm::dvec2 q = plane.flat(pos(k));
     const double x = q.x - p.x, y = q.y - p.y;
     map.seeds.push_back({mesh.corner_node(begin + k), std::hypot(x, y), wrap_angle(std::atan2(y, x))});

@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "dgpc/errors.h"
+#include "polygon.h"
 
 namespace dgpc {
 
@@ -47,6 +48,7 @@ Mesh::Mesh(std::vector<glm::dvec3> positions, std::vector<int> face_offsets,
   orient_pieces(options);
   build_fans(options);
   measure_nodes();
+  split_nonconvex_faces();
 }
 
 glm::dvec3 Mesh::face_normal(int f) const {
@@ -353,6 +355,29 @@ void Mesh::measure_nodes() {
     double& b = node_max_edge_[corner_node_[n]];
     a = std::max(a, len);
     b = std::max(b, len);
+  }
+}
+
+}  // namespace dgpc
+
+namespace dgpc {
+
+// === Non-convex faces: Section 4.2's per-face-edge update is exact for convex
+// polygons only (a chord between two corners may leave the face). Such faces
+// are split in their best-fit plane into convex pieces, once, here.
+void Mesh::split_nonconvex_faces() {
+  std::vector<glm::dvec2> flat;
+  for (int f = 0; f < n_faces(); ++f) {
+    if (face_size(f) < 4) continue;  // triangles are convex
+    const detail::PolygonFrame frame = detail::polygon_frame_ccw(*this, f);
+    if (frame.degenerate()) continue;
+    flat.clear();
+    for (int c = face_begin(f); c < face_end(f); ++c) flat.push_back(frame.flat(positions_[face_vertices_[c]]));
+    detail::FaceSplit split;
+    if (!detail::split_polygon(flat, split)) continue;
+    if (face_split_index_.empty()) face_split_index_.assign(n_faces(), -1);
+    face_split_index_[f] = static_cast<int>(face_splits_.size());
+    face_splits_.push_back(std::move(split));
   }
 }
 

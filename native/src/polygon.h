@@ -1,8 +1,10 @@
 #pragma once
 // Private: a polygon face mapped into its best-fit plane, as the face source
-// (local_map.cpp) and the nearest-point query (nearest.cpp) both see it.
+// (local_map.cpp) and the nearest-point query (nearest.cpp) both see it, and
+// the convex split of non-convex faces (mesh.cpp) with its visibility test.
 
 #include <cmath>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
@@ -39,6 +41,58 @@ inline PolygonFrame polygon_frame(const Mesh& mesh, int f) {
   frame.e1 = glm::normalize(e1);
   frame.e2 = glm::cross(frame.normal, frame.e1);
   return frame;
+}
+
+/// polygon_frame with e2 (and the normal) reversed for a flipped face, so that
+/// the corners in the caller's order run counter-clockwise in the plane.
+inline PolygonFrame polygon_frame_ccw(const Mesh& mesh, int f) {
+  PolygonFrame frame = polygon_frame(mesh, f);
+  if (mesh.is_flipped(f)) {
+    frame.e2 = -frame.e2;
+    frame.normal = -frame.normal;
+  }
+  return frame;
+}
+
+/// Splits the counter-clockwise polygon `corners` into convex pieces by
+/// diagonals between its corners (ear clipping, then Hertel-Mehlhorn merging),
+/// and lists the corner pairs that see each other across pieces. Returns false,
+/// leaving `split` empty, when the polygon is convex (no corner turns right by
+/// more than a relative 1e-12) or is not simple (self-touching, folded back,
+/// zero-length edges): those keep the paper's chords.
+bool split_polygon(const std::vector<glm::dvec2>& corners, FaceSplit& split);
+
+/// Does the point `p` see corner `target` of the counter-clockwise polygon
+/// `corners` along a segment inside the closed polygon? `p` is corner
+/// `p_corner` (>= 0), or lies on the edge from corner `p_edge` to the next
+/// (>= 0), or is inside (both -1). Conservative where the segment passes
+/// exactly through another corner: such paths are the same length through it.
+bool polygon_sees(const std::vector<glm::dvec2>& corners, const glm::dvec2& p, int p_corner, int p_edge,
+                  int target);
+
+/// Do corners k and l of a split face see each other inside it (an edge, a
+/// shared piece, or a sight line)?
+inline bool split_sees(const FaceSplit& split, int k, int l) {
+  const int size = static_cast<int>(split.sight_offsets.size()) - 1;
+  if ((k + 1) % size == l || (l + 1) % size == k) return true;
+  for (size_t p = 0; p + 1 < split.piece_offsets.size(); ++p) {
+    bool has_k = false, has_l = false;
+    for (int c = split.piece_offsets[p]; c < split.piece_offsets[p + 1]; ++c) {
+      has_k = has_k || split.piece_corners[c] == k;
+      has_l = has_l || split.piece_corners[c] == l;
+    }
+    if (has_k && has_l) return true;
+  }
+  for (int s = split.sight_offsets[k]; s < split.sight_offsets[k + 1]; ++s)
+    if (split.sight_corners[s] == l) return true;
+  return false;
+}
+
+/// Face f's corners in the plane of polygon_frame_ccw(mesh, f).
+inline std::vector<glm::dvec2> flat_corners(const Mesh& mesh, int f, const PolygonFrame& frame) {
+  std::vector<glm::dvec2> flat;
+  for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c) flat.push_back(frame.flat(mesh.position(mesh.corner_vertex(c))));
+  return flat;
 }
 
 /// Winding number test: is `p` inside the (possibly non-convex) polygon whose

@@ -8,6 +8,19 @@
 
 namespace dgpc {
 
+namespace detail {
+/// Internal (not API): a face that is not convex in its best-fit plane, split
+/// there into convex pieces by diagonals between its own corners. Corners are
+/// the face's positions 0..size-1 in the caller's order; pieces keep that order.
+/// The split is the propagation's view only: results stay per caller's face.
+struct FaceSplit {
+  std::vector<int> piece_offsets;  // piece p: piece_corners[piece_offsets[p], piece_offsets[p+1])
+  std::vector<int> piece_corners;
+  std::vector<int> sight_offsets;  // (size+1): the corners that corner k sees inside the face
+  std::vector<int> sight_corners;  // and shares no piece with, in increasing order
+};
+}  // namespace detail
+
 /// How `Mesh` treats the defects that real scans and game assets carry.
 struct MeshOptions {
   bool strict = false;  // throw InvalidInput on the first tolerated defect instead
@@ -105,6 +118,12 @@ class Mesh {
   /// (its length is twice the area for planar faces).
   glm::dvec3 face_normal(int f) const;
 
+  /// Internal: the convex split of face f, or null for a convex face (and for a
+  /// degenerate or self-intersecting one, which keeps straight chords).
+  const detail::FaceSplit* face_split(int f) const {
+    return face_split_index_.empty() || face_split_index_[f] < 0 ? nullptr : &face_splits_[face_split_index_[f]];
+  }
+
  private:
   void validate_input() const;
   void build_corner_tables();
@@ -112,6 +131,7 @@ class Mesh {
   void orient_pieces(const MeshOptions& options);
   void build_fans(const MeshOptions& options);
   void measure_nodes();
+  void split_nonconvex_faces();
 
   std::vector<glm::dvec3> positions_;
   std::vector<int> face_offsets_;
@@ -129,6 +149,8 @@ class Mesh {
   std::vector<int> node_corners_;
   std::vector<std::uint8_t> node_boundary_;
   std::vector<double> node_max_edge_;
+  std::vector<int> face_split_index_;  // per face: index into face_splits_, or -1; empty when none is split
+  std::vector<detail::FaceSplit> face_splits_;
 
   MeshDefects defects_;
 };

@@ -46,8 +46,8 @@ class FanCache {
     const FanTriangle* tri_end;
     const FanQuad* quad_begin;
     const FanQuad* quad_end;
-    const int* poly_begin;  // larger faces: [count of other nodes, those nodes counter-clockwise after this one]
-    const int* poly_end;
+    const int* poly_begin;  // larger faces: [count of other nodes, those nodes counter-clockwise after this one];
+    const int* poly_end;    // split (non-convex) faces: a negative first entry, see kSplitRecord below
   };
 
   /// The node's fan, built on first use. Pointers stay valid until the next build.
@@ -84,6 +84,7 @@ class FanCache {
   };
 
   void build(int node, Entry& e);
+  void build_split(int c, const FaceSplit& split, bool flip);
 
   const Mesh& mesh_;
   std::vector<Entry> entries_;
@@ -92,9 +93,20 @@ class FanCache {
   std::vector<int> polygons_;
 };
 
+/// A face split into convex pieces (Mesh::face_split) takes one record in the
+/// polygon run, told apart by its negative first entry:
+///   [-L, next, prev, n_pieces, {m, m nodes} x n_pieces, n_sight, n_sight nodes]
+/// with L the count of entries after the first. `next` and `prev` are the
+/// node's face-edge neighbours; each piece holding the node lists its other
+/// nodes counter-clockwise after it (a convex polygon, updated per piece edge);
+/// the sight nodes are the face's corners the node sees inside the face but
+/// shares no piece with (updated along the straight segment).
+inline bool is_split_record(const int* r) { return *r < 0; }
+inline const int* next_record(const int* r) { return r + 1 + (*r < 0 ? -*r : *r); }
+
 /// Calls f(neighbour, length) for each face edge at `node`: both edges of each
 /// triangle and quad (lengths from the records) and the two edges of each larger
-/// polygon (measured). An edge between two faces is visited once per face.
+/// polygon or split face (measured). An edge between two faces is visited once per face.
 template <class F>
 void for_each_edge(const Mesh& mesh, int node, const FanCache::Span& fan, F&& f) {
   for (const FanTriangle* t = fan.tri_begin; t < fan.tri_end; ++t) {
@@ -106,8 +118,8 @@ void for_each_edge(const Mesh& mesh, int node, const FanCache::Span& fan, F&& f)
     f(q->c, q->l_c);
   }
   const glm::dvec3& p = mesh.node_position(node);
-  for (const int* r = fan.poly_begin; r < fan.poly_end; r += 1 + *r)
-    for (const int i : {r[1], r[*r]}) f(i, glm::length(mesh.node_position(i) - p));
+  for (const int* r = fan.poly_begin; r < fan.poly_end; r = next_record(r))
+    for (const int i : {r[1], is_split_record(r) ? r[2] : r[*r]}) f(i, glm::length(mesh.node_position(i) - p));
 }
 
 }  // namespace dgpc::detail
