@@ -49,7 +49,7 @@ void FanCache::build(int node, Entry& e) {
 }
 
 // A split face's record (fan_cache.h): its pieces and sight lines at corner c.
-void FanCache::build_split(int c, const FaceSplit& split, bool flip) {
+__attribute__((noinline)) void FanCache::build_split(int c, const FaceSplit& split, bool flip) {
   const Mesh& m = mesh_;
   const int f = m.corner_face(c), begin = m.face_begin(f), size = m.face_size(f);
   const int k = c - begin;

@@ -209,6 +209,44 @@ __attribute__((always_inline)) inline void GeodesicPolarSolver::relax(int i, int
   accept(i, candidate, theta, pa, pb);
 }
 
+// === A face split into convex pieces (fan_cache.h), out of line so that the
+// loop over ordinary faces stays as tight: each convex piece at j is updated as a
+// polygon of its own (Section 4.2), then each sight line by Dijkstra's update.
+// Geodesics that bend at the face's reflex corners chain these through them.
+__attribute__((noinline)) void GeodesicPolarSolver::relax_split(int j, const NodeState& popped, const int* record,
+                                                                double eps, int frozen_source) {
+  const NodeState nj = popped;  // a local copy: no store through accept() can alias it
+  const int pa = nj.parent_a, pb = nj.parent_b;
+  const glm::dvec3& pj = mesh_.node_position(j);
+  const int* x = record + 4;
+  for (int p = 0; p < record[3]; ++p, x += 1 + *x) {
+    const int m = *x;
+    const int* others = x + 1;
+    const int next = others[0], prev = others[m - 1];
+    for (int q = 0; q < m; ++q) {
+      const int i = others[q];
+      if (i == pa || i == pb) continue;
+      const glm::dvec3 d = mesh_.node_position(i) - pj;
+      const double l_ij = glm::length(d);
+      for (const int side : {+1, -1}) {
+        const int k = side > 0 ? next : prev;
+        if (k == i) continue;
+        const glm::dvec3 e = mesh_.node_position(k) - pj;
+        const Geometry g{l_ij, glm::length(d - e), glm::length(e), glm::dot(d, e), glm::length(glm::cross(d, e))};
+        relax(i, j, nj, k, side, g, eps, frozen_source);
+      }
+    }
+  }
+  for (const int* s = x + 1; s < x + 1 + *x; ++s) {
+    const int i = *s;
+    NodeState& ni = nodes_[i];
+    if (i == pa || i == pb || ni.state == kFrozen) continue;
+    const double from_j = nj.distance + glm::length(mesh_.node_position(i) - pj);
+    if (ni.distance > from_j * (1.0 + eps) || (from_j < ni.distance && ni.parent_a == j && ni.parent_b == -1))
+      accept(i, from_j, nj.angle, j, -1);
+  }
+}
+
 // === Algorithm 1: label-correcting propagation over the fan records.
 void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
   while (!heap_.empty()) {
@@ -255,8 +293,13 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
         relax(q->c, j, nj, q->a, +1, Geometry{q->l_c, q->l_ac, q->l_a, q->dot_ac, q->cross_ac}, eps, frozen_source);
     }
     const glm::dvec3& pj = mesh_.node_position(j);
-    // A convex polygon (j, others[0], ..., others[m-1]), counter-clockwise.
-    auto relax_polygon = [&](const int* others, int m) {
+    for (const int* r = fan.poly_begin; r < fan.poly_end; r = detail::next_record(r)) {
+      if (detail::is_split_record(r)) {  // a non-convex face, out of line
+        relax_split(j, nj, r, eps, frozen_source);
+        continue;
+      }
+      const int m = *r;
+      const int* others = r + 1;
       const int next = others[0], prev = others[m - 1];
       for (int q = 0; q < m; ++q) {
         const int i = others[q];
@@ -270,25 +313,6 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
           const Geometry g{l_ij, glm::length(d - e), glm::length(e), glm::dot(d, e), glm::length(glm::cross(d, e))};
           relax(i, j, nj, k, side, g, eps, frozen_source);
         }
-      }
-    };
-    for (const int* r = fan.poly_begin; r < fan.poly_end; r = detail::next_record(r)) {
-      if (!detail::is_split_record(r)) {
-        relax_polygon(r + 1, *r);
-        continue;
-      }
-      // A non-convex face (fan_cache.h): each convex piece at j as a polygon of
-      // its own, then Dijkstra's update along each sight line. Geodesics that
-      // bend at the face's reflex corners chain these through the corners.
-      const int* x = r + 4;
-      for (int p = 0; p < r[3]; ++p, x += 1 + *x) relax_polygon(x + 1, *x);
-      for (const int* s = x + 1; s < x + 1 + *x; ++s) {
-        const int i = *s;
-        NodeState& ni = nodes_[i];
-        if (i == pa || i == pb || ni.state == kFrozen) continue;
-        const double from_j = nj.distance + glm::length(mesh_.node_position(i) - pj);
-        if (ni.distance > from_j * (1.0 + eps) || (from_j < ni.distance && ni.parent_a == j && ni.parent_b == -1))
-          accept(i, from_j, nj.angle, j, -1);
       }
     }
   }

@@ -90,6 +90,7 @@ class GeodesicPolarSolver {
   void propagate(double eps, int frozen_source);
   double expand_limit(int node) const;  // expand below this distance
   void relax(int i, int j, const NodeState& nj, int k, int sigma, const Geometry& g, double eps, int frozen_source);
+  void relax_split(int j, const NodeState& nj, const int* record, double eps, int frozen_source);
   void accept(int i, double r, double theta, int pa, int pb);
 
   const Mesh& mesh_;
