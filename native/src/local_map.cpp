@@ -112,12 +112,13 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
     const int c = fan[t];
     const dvec3 a = mesh.position(mesh.corner_vertex(oriented_next(mesh, c))) - s;
     const int f = mesh.corner_face(c), face_size = mesh.face_size(f);
+    // A non-convex face: only the corners v sees inside it. The others are
+    // reached around its reflex corners by the propagation.
     const FaceSplit* split = mesh.face_split(f);
+    const std::vector<char> seen = split ? split_seen_from(*split, c - mesh.face_begin(f)) : std::vector<char>{};
     int w = oriented_next(mesh, c);
     for (int step = 1; step < face_size; ++step, w = oriented_next(mesh, w)) {
-      // A non-convex face: only the corners v sees inside it. The others are
-      // reached around its reflex corners by the propagation.
-      if (split && !split_sees(*split, c - mesh.face_begin(f), w - mesh.face_begin(f))) continue;
+      if (split && !seen[w - mesh.face_begin(f)]) continue;
       const dvec3 p = mesh.position(mesh.corner_vertex(w)) - s;
       double fraction = 0.0;
       if (step == face_size - 1) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <unordered_map>
 
 namespace dgpc::detail {
 
@@ -187,7 +188,48 @@ bool split_polygon(const std::vector<dvec2>& q, FaceSplit& split) {
     }
     split.piece_offsets.push_back(static_cast<int>(split.piece_corners.size()));
   }
-  // === Sight across pieces: the pairs a chord joins inside the face but no piece holds.
+  // === Sight across pieces: the pairs a chord joins inside the face but no
+  // piece holds. The chord is followed from piece to piece across diagonals
+  // (the pieces form a tree): visible when it reaches a piece holding the far
+  // corner, hidden when it leaves through a polygon edge or meets a corner.
+  std::unordered_map<long long, int> piece_of;  // directed piece edge a -> b: its piece
+  for (size_t p = 0; p < pieces.size(); ++p)
+    for (size_t k = 0; k < pieces[p].size(); ++k)
+      piece_of[static_cast<long long>(pieces[p][k]) * n + pieces[p][(k + 1) % pieces[p].size()]] = static_cast<int>(p);
+  auto holds = [&](int p, int c) { return std::find(pieces[p].begin(), pieces[p].end(), c) != pieces[p].end(); };
+  auto sees = [&](int k, int l) {
+    const dvec2 o = q[k], d = q[l] - o;
+    auto side = [&](int c) { return cross(d, q[c] - o); };  // > 0: left of the chord
+    // The piece at k whose angle there holds the chord's direction.
+    int piece = -1;
+    for (const int p : member[k]) {
+      const std::vector<int>& c = pieces[p];
+      const size_t m = c.size(), t = static_cast<size_t>(std::find(c.begin(), c.end(), k) - c.begin());
+      if (cross(q[c[(t + 1) % m]] - o, d) >= 0.0 && cross(d, q[c[(t + m - 1) % m]] - o) >= 0.0) piece = p;
+    }
+    int entry_a = k, entry_b = k;  // the edge the chord entered `piece` by (none at k itself)
+    for (size_t steps = 0; piece >= 0 && steps <= pieces.size(); ++steps) {
+      if (holds(piece, l)) return true;
+      const std::vector<int>& c = pieces[piece];
+      const size_t m = c.size();
+      int next = -1;
+      for (size_t t = 0; t < m && next < 0; ++t) {
+        const int a = c[t], b = c[(t + 1) % m];
+        if (a == k || b == k || (a == entry_a && b == entry_b)) continue;
+        const double sa = side(a), sb = side(b);
+        if (sa == 0.0 && glm::dot(q[a] - o, d) > 0.0) return false;  // through a corner
+        if (!(sa < 0.0 && sb > 0.0)) continue;                         // not the exit edge
+        if (is_edge(a, b)) return false;                               // leaves the face
+        const auto it = piece_of.find(static_cast<long long>(b) * n + a);
+        if (it == piece_of.end()) return false;
+        next = it->second;
+        entry_a = b;
+        entry_b = a;
+      }
+      piece = next;
+    }
+    return false;
+  };
   std::vector<std::vector<int>> sight(n);
   for (int k = 0; k < n; ++k)
     for (int l = k + 1; l < n; ++l) {
@@ -195,7 +237,7 @@ bool split_polygon(const std::vector<dvec2>& q, FaceSplit& split) {
       bool shared = false;
       for (const int p : member[k])
         if (std::find(member[l].begin(), member[l].end(), p) != member[l].end()) shared = true;
-      if (shared || !polygon_sees(q, q[k], k, -1, l)) continue;
+      if (shared || !sees(k, l)) continue;
       sight[k].push_back(l);
       sight[l].push_back(k);
     }

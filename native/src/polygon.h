@@ -3,6 +3,7 @@
 // (local_map.cpp) and the nearest-point query (nearest.cpp) both see it, and
 // the convex split of non-convex faces (mesh.cpp) with its visibility test.
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -70,22 +71,20 @@ bool split_polygon(const std::vector<glm::dvec2>& corners, FaceSplit& split);
 bool polygon_sees(const std::vector<glm::dvec2>& corners, const glm::dvec2& p, int p_corner, int p_edge,
                   int target);
 
-/// Do corners k and l of a split face see each other inside it (an edge, a
-/// shared piece, or a sight line)?
-inline bool split_sees(const FaceSplit& split, int k, int l) {
+/// The corners that corner k of a split face sees inside it (its neighbours,
+/// its pieces' corners, its sight lines), as a mask over the face's corners.
+inline std::vector<char> split_seen_from(const FaceSplit& split, int k) {
   const int size = static_cast<int>(split.sight_offsets.size()) - 1;
-  if ((k + 1) % size == l || (l + 1) % size == k) return true;
+  std::vector<char> seen(size, 0);
+  seen[(k + 1) % size] = seen[(k + size - 1) % size] = 1;
   for (size_t p = 0; p + 1 < split.piece_offsets.size(); ++p) {
-    bool has_k = false, has_l = false;
-    for (int c = split.piece_offsets[p]; c < split.piece_offsets[p + 1]; ++c) {
-      has_k = has_k || split.piece_corners[c] == k;
-      has_l = has_l || split.piece_corners[c] == l;
-    }
-    if (has_k && has_l) return true;
+    const int* begin = split.piece_corners.data() + split.piece_offsets[p];
+    const int* end = split.piece_corners.data() + split.piece_offsets[p + 1];
+    if (std::find(begin, end, k) == end) continue;
+    for (const int* c = begin; c < end; ++c) seen[*c] = 1;
   }
-  for (int s = split.sight_offsets[k]; s < split.sight_offsets[k + 1]; ++s)
-    if (split.sight_corners[s] == l) return true;
-  return false;
+  for (int s = split.sight_offsets[k]; s < split.sight_offsets[k + 1]; ++s) seen[split.sight_corners[s]] = 1;
+  return seen;
 }
 
 /// Face f's corners in the plane of polygon_frame_ccw(mesh, f).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <random>
 #include <utility>
 
 #include <glm/geometric.hpp>
@@ -72,6 +73,17 @@ Arrays l_face() { return planar_faces({{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, 
 Arrays u_face() { return planar_faces({{{0, 0}, {3, 0}, {3, 2}, {2, 2}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}}); }
 Arrays comb_face(int teeth) { return planar_faces({comb_corners(teeth, false)}); }
 Arrays dart_quad() { return planar_faces({{{0, 0}, {3, 1}, {0, 2}, {1, 1}}}); }
+
+Arrays star_face(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> radius(0.25, 1.0), jitter(-0.3, 0.3);
+  std::vector<dvec2> corners;
+  for (int k = 0; k < n; ++k) {
+    const double a = 6.283185307179586 * (k + jitter(rng)) / n, r = radius(rng);
+    corners.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  return planar_faces({corners});
+}
 
 Arrays l_in_square() {
   std::vector<std::vector<dvec2>> faces{{{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}, {0, 1}}};

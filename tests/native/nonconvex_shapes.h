@@ -26,6 +26,9 @@ Arrays u_face();
 Arrays comb_face(int teeth);
 /// One arrow-head quad (0,0) (3,1) (0,2) (1,1); corner 3 is reflex.
 Arrays dart_quad();
+/// One star-shaped face of n corners about the origin at seeded random radii in
+/// [0.25, 1] (and slightly jittered angles): non-convex, simple, in general position.
+Arrays star_face(int n, unsigned seed);
 /// A 4 x 4 square of unit cells on [-1,3]^2 whose cells [0,2]^2 minus [1,2]^2 are
 /// one L face (an octagon with two straight corners), the notch a quad, the rest
 /// quads and triangles. The domain is convex: every geodesic is straight.

@@ -11,8 +11,11 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include "dgpc/exp_map.h"
 #include "dgpc/geodesic_polar.h"
+#include "dgpc/graph_distance.h"
 #include "dgpc/mesh.h"
+#include "dgpc/nearest.h"
 #include "dgpc/sources.h"
 #include "nonconvex_shapes.h"
 #include "test_support.h"
@@ -137,6 +140,13 @@ TEST(NonConvex, CombFace) {
   EXPECT_GT(expect_exact_everywhere(comb_face(5)), 0);
 }
 TEST(NonConvex, DartQuad) { EXPECT_GT(expect_exact_everywhere(dart_quad()), 0); }
+
+// Seeded random star-shaped faces: corners in general position, many sight lines.
+TEST(NonConvex, RandomStarFaces) {
+  int bent = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) bent += expect_exact_everywhere(star_face(6 + 2 * static_cast<int>(seed), seed));
+  EXPECT_GT(bent, 0);
+}
 
 // Sheared and scaled out of the lattice: no corner collinear with the others by accident.
 TEST(NonConvex, SkewedCombAndU) {
@@ -263,6 +273,37 @@ TEST(NonConvex, NonPlanarLBendsAtItsReflexCorner) {
   EXPECT_NEAR(p.distance[at],
               glm::length(mesh.position(3) - mesh.position(2)) + glm::length(mesh.position(4) - mesh.position(3)),
               1e-14);
+}
+
+// The edge-graph Dijkstra and ExpMap read a split face's two edges at each
+// corner from the same fan records: they reach every vertex, along edges only.
+TEST(NonConvex, EdgeGraphAndExpMapKeepTheFaceEdges) {
+  const Mesh mesh = make_mesh(comb_on_strip(3));
+  const int n = mesh.n_vertices();
+  // Edge-path distances by a plain Bellman-Ford over the mesh's edges.
+  std::vector<double> want(n, kInfinity);
+  want[0] = 0.0;
+  for (int pass = 0; pass < n; ++pass)
+    for (const auto& [a, b] : mesh_edges(mesh)) {
+      const double l = glm::length(mesh.position(a) - mesh.position(b));
+      want[b] = std::min(want[b], want[a] + l);
+      want[a] = std::min(want[a], want[b] + l);
+    }
+  GraphDistanceSolver graph(mesh);
+  const GraphDistances d = graph.compute(0);
+  ASSERT_EQ(static_cast<int>(d.vertices.size()), n);
+  for (size_t k = 0; k < d.vertices.size(); ++k) EXPECT_NEAR(d.distance[k], want[d.vertices[k]], 1e-12);
+  EXPECT_EQ(static_cast<int>(exp_map(mesh, Source::at_vertex(0)).vertices.size()), n);
+}
+
+// The nearest point to a query over the notch lies on the L's boundary, not in the notch.
+TEST(NonConvex, NearestPointOutsideTheNotch) {
+  const Mesh mesh = make_mesh(l_face());
+  const SurfacePoint p = nearest_surface_point(mesh, dvec3(1.6, 1.7, 0.3));
+  EXPECT_EQ(p.face, 0);
+  EXPECT_NEAR(p.distance, std::hypot(0.6, 0.3), 1e-15);
+  EXPECT_NEAR(p.point.x, 1.0, 1e-15);
+  EXPECT_NEAR(p.point.y, 1.7, 1e-15);
 }
 
 // A self-intersecting (bow-tie) quad is not split: it keeps the chords, and stays finite.
