@@ -60,12 +60,11 @@ __attribute__((noinline)) void FanCache::build_split(int c, const FaceSplit& spl
   polygons_.push_back(node_of(flip ? (k + 1) % size : (k + size - 1) % size));
   const size_t count_at = polygons_.size();
   polygons_.push_back(0);
-  const int n_pieces = static_cast<int>(split.piece_offsets.size()) - 1;
-  for (int p = 0; p < n_pieces; ++p) {
+  for (int u = split.corner_piece_offsets[k]; u < split.corner_piece_offsets[k + 1]; ++u) {
+    const int p = split.corner_pieces[u];
     const int* pc = split.piece_corners.data() + split.piece_offsets[p];
     const int pm = split.piece_offsets[p + 1] - split.piece_offsets[p];
     const int t = static_cast<int>(std::find(pc, pc + pm, k) - pc);
-    if (t == pm) continue;
     ++polygons_[count_at];
     polygons_.push_back(pm - 1);
     for (int s = 1; s < pm; ++s) polygons_.push_back(node_of(pc[flip ? (t + pm - s) % pm : (t + s) % pm]));

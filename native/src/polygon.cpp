@@ -14,6 +14,9 @@ using glm::dvec2;
 // chords past straighter corners leave the face by a negligible amount.
 constexpr double kReflexSine = 1e-12;
 
+// Sight lines cost up to O(n) per corner pair: larger faces keep the chords.
+constexpr int kMaxSplitCorners = 2048;
+
 double cross(const dvec2& a, const dvec2& b) { return a.x * b.y - a.y * b.x; }
 double orient(const dvec2& a, const dvec2& b, const dvec2& c) { return cross(b - a, c - a); }
 
@@ -132,6 +135,7 @@ bool polygon_sees(const std::vector<dvec2>& q, const dvec2& p, int p_corner, int
 
 bool split_polygon(const std::vector<dvec2>& q, FaceSplit& split) {
   const int n = static_cast<int>(q.size());
+  if (n > kMaxSplitCorners) return false;
   bool convex = true;
   for (int k = 0; k < n && convex; ++k)
     if (turns_right(q[(k + n - 1) % n], q[k], q[(k + 1) % n])) convex = false;
@@ -169,11 +173,15 @@ bool split_polygon(const std::vector<dvec2>& q, FaceSplit& split) {
       for (size_t k = 1; k <= P.size(); ++k) merged.push_back(P[(at_p + k) % P.size()]);  // v ... u
       for (size_t k = 2; k < R.size(); ++k) merged.push_back(R[(at_q + k) % R.size()]);   // after u, before v
       const size_t m = merged.size();
-      auto reflex_at = [&](size_t k) {
-        return turns_right(q[merged[(k + m - 1) % m]], q[merged[k]], q[merged[(k + 1) % m]]);
+      // Merge only into strictly convex junctions: a straight one would chain
+      // collinear corners into one long piece, and a piece's corners update
+      // each other (a fan of slivers costs less than one piece of n corners).
+      auto convex_at = [&](size_t k) {
+        const dvec2 a = q[merged[(k + m - 1) % m]], b = q[merged[k]], c = q[merged[(k + 1) % m]];
+        return cross(b - a, c - b) > kReflexSine * glm::length(b - a) * glm::length(c - b);
       };
       const size_t at_u = P.size() - 1;  // merged[0] = v, merged[P.size() - 1] = u
-      if (reflex_at(0) || reflex_at(at_u)) continue;
+      if (!convex_at(0) || !convex_at(at_u)) continue;
       pieces[p] = std::move(merged);
       pieces.erase(pieces.begin() + r);
     }
@@ -241,6 +249,11 @@ bool split_polygon(const std::vector<dvec2>& q, FaceSplit& split) {
       sight[k].push_back(l);
       sight[l].push_back(k);
     }
+  split.corner_piece_offsets.assign(1, 0);
+  for (int k = 0; k < n; ++k) {
+    split.corner_pieces.insert(split.corner_pieces.end(), member[k].begin(), member[k].end());
+    split.corner_piece_offsets.push_back(static_cast<int>(split.corner_pieces.size()));
+  }
   split.sight_offsets.assign(1, 0);
   for (int k = 0; k < n; ++k) {
     std::sort(sight[k].begin(), sight[k].end());

@@ -59,8 +59,9 @@ inline PolygonFrame polygon_frame_ccw(const Mesh& mesh, int f) {
 /// diagonals between its corners (ear clipping, then Hertel-Mehlhorn merging),
 /// and lists the corner pairs that see each other across pieces. Returns false,
 /// leaving `split` empty, when the polygon is convex (no corner turns right by
-/// more than a relative 1e-12) or is not simple (self-touching, folded back,
-/// zero-length edges): those keep the paper's chords.
+/// more than a relative 1e-12), is not simple (self-touching, folded back,
+/// zero-length edges) or has more than 2048 corners: those keep the paper's
+/// chords. Cost: O(n^2) corner pairs, each followed across the pieces between them.
 bool split_polygon(const std::vector<glm::dvec2>& corners, FaceSplit& split);
 
 /// Does the point `p` see corner `target` of the counter-clockwise polygon
@@ -77,11 +78,9 @@ inline std::vector<char> split_seen_from(const FaceSplit& split, int k) {
   const int size = static_cast<int>(split.sight_offsets.size()) - 1;
   std::vector<char> seen(size, 0);
   seen[(k + 1) % size] = seen[(k + size - 1) % size] = 1;
-  for (size_t p = 0; p + 1 < split.piece_offsets.size(); ++p) {
-    const int* begin = split.piece_corners.data() + split.piece_offsets[p];
-    const int* end = split.piece_corners.data() + split.piece_offsets[p + 1];
-    if (std::find(begin, end, k) == end) continue;
-    for (const int* c = begin; c < end; ++c) seen[*c] = 1;
+  for (int t = split.corner_piece_offsets[k]; t < split.corner_piece_offsets[k + 1]; ++t) {
+    const int p = split.corner_pieces[t];
+    for (int c = split.piece_offsets[p]; c < split.piece_offsets[p + 1]; ++c) seen[split.piece_corners[c]] = 1;
   }
   for (int s = split.sight_offsets[k]; s < split.sight_offsets[k + 1]; ++s) seen[split.sight_corners[s]] = 1;
   return seen;

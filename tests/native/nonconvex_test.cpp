@@ -306,6 +306,12 @@ TEST(NonConvex, NearestPointOutsideTheNotch) {
   EXPECT_NEAR(p.point.y, 1.7, 1e-15);
 }
 
+// Splitting costs O(n^2) corner pairs: faces of more than 2048 corners keep the chords.
+TEST(NonConvex, HugeFaceIsNotSplit) {
+  EXPECT_NE(make_mesh(comb_face(512)).face_split(0), nullptr);  // 2048 corners
+  EXPECT_EQ(make_mesh(comb_face(513)).face_split(0), nullptr);
+}
+
 // A self-intersecting (bow-tie) quad is not split: it keeps the chords, and stays finite.
 TEST(NonConvex, SelfIntersectingFaceIsNotSplit) {
   const Mesh mesh = make_mesh(planar_faces({{{0, 0}, {2, 2}, {2, 0}, {0, 2}}}));

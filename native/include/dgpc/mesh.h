@@ -16,6 +16,8 @@ namespace detail {
 struct FaceSplit {
   std::vector<int> piece_offsets;  // piece p: piece_corners[piece_offsets[p], piece_offsets[p+1])
   std::vector<int> piece_corners;
+  std::vector<int> corner_piece_offsets;  // (size+1): the pieces that hold corner k
+  std::vector<int> corner_pieces;
   std::vector<int> sight_offsets;  // (size+1): the corners that corner k sees inside the face
   std::vector<int> sight_corners;  // and shares no piece with, in increasing order
 };
@@ -51,6 +53,9 @@ struct MeshDefects {
 /// one *node* of the propagation graph. Node v (v < n_vertices()) is the fan of
 /// vertex v that contains its lowest-index face; extra fans of split vertices
 /// get nodes n_vertices() and up. On a clean mesh nodes and vertices coincide.
+///
+/// A face that is not convex in its best-fit plane is split there into convex
+/// pieces for the distance update only (`face_split`); faces stay as given.
 ///
 /// Orientation is made consistent per connected piece; `is_flipped(f)` tells
 /// whether face f runs against its piece's internal orientation. The piece takes
