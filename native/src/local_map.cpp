@@ -315,8 +315,9 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
   const FaceSplit* split = mesh.face_split(f);
   const PolygonFrame ccw = polygon_frame_ccw(mesh, f);
   const std::vector<glm::dvec2> flat = split ? flat_corners(mesh, f, ccw) : std::vector<glm::dvec2>{};
+  const glm::dvec2 at = ccw.flat(plane.lift(p));
   for (int k = 0; k < size; ++k) {
-    if (split && !polygon_sees(flat, ccw.flat(plane.lift(p)), -1, -1, k)) continue;
+    if (split && !polygon_sees(flat, at, -1, -1, k)) continue;
     const glm::dvec2 q = plane.flat(pos(k));
     const double x = q.x - p.x, y = q.y - p.y;
     map.seeds.push_back({mesh.corner_node(begin + k), std::hypot(x, y), wrap_angle(std::atan2(y, x))});

@@ -4,6 +4,7 @@
 // (nonconvex_shapes.h): r exact to 1e-12 of the mesh size, theta (the direction
 // of the bent path's first segment) to 1e-9.
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -186,6 +187,39 @@ TEST(NonConvex, UOnStripFromAnArmIsExactInTheFace) {
       ASSERT_LT(k, static_cast<long>(p.vertices.size()));
       EXPECT_NEAR(p.distance[k], want[v].r, kTolR * mesh_size(mesh)) << describe(source) << ", vertex " << v;
     }
+  }
+}
+
+// Faces given clockwise: all of them (the caller's orientation mirrored), or only
+// the non-convex one (its neighbours' orientation wins, so it is flipped inside).
+TEST(NonConvex, ReversedCornerOrder) {
+  auto reversed = [](Arrays a, bool only_first) {
+    for (int f = 0; f + 1 < static_cast<int>(a.face_offsets.size()); ++f)
+      if (!only_first || f == 0)
+        std::reverse(a.face_vertices.begin() + a.face_offsets[f], a.face_vertices.begin() + a.face_offsets[f + 1]);
+    return a;
+  };
+  auto below_arms = [](const dvec3& p) { return p.y <= 1.0; };
+  for (const bool only_first : {false, true}) {
+    // Face 0 is the non-convex one; with only it reversed, put it last so that
+    // a convex face fixes the orientation.
+    Arrays u = reversed(u_on_strip(), only_first);
+    if (only_first) {
+      Arrays moved;
+      const int n_faces = static_cast<int>(u.face_offsets.size()) - 1;
+      moved.positions = u.positions;
+      moved.face_offsets.push_back(0);
+      for (int g = 1; g <= n_faces; ++g) {
+        const int f = g % n_faces;
+        moved.face_vertices.insert(moved.face_vertices.end(), u.face_vertices.begin() + u.face_offsets[f],
+                                   u.face_vertices.begin() + u.face_offsets[f + 1]);
+        moved.face_offsets.push_back(static_cast<int>(moved.face_vertices.size()));
+      }
+      u = moved;
+      EXPECT_TRUE(make_mesh(u).is_flipped(n_faces - 1));
+    }
+    EXPECT_GT(expect_exact_everywhere(u, below_arms), 0);
+    EXPECT_GT(expect_exact_everywhere(reversed(comb_face(3), false)), 0);
   }
 }
 

@@ -47,7 +47,7 @@ class FanCache {
     const FanQuad* quad_begin;
     const FanQuad* quad_end;
     const int* poly_begin;  // larger faces: [count of other nodes, those nodes counter-clockwise after this one];
-    const int* poly_end;    // split (non-convex) faces: a negative first entry, see kSplitRecord below
+    const int* poly_end;    // split (non-convex) faces: a negative first entry, see is_split_record below
   };
 
   /// The node's fan, built on first use. Pointers stay valid until the next build.
