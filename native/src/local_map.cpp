@@ -238,7 +238,9 @@ LocalMap edge_map(const Mesh& mesh, int a, int b, double t, const GeodesicPolarO
     for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c) {
       const dvec3 d = mesh.position(mesh.corner_vertex(c)) - pa;
       const double x = glm::dot(d, e1) - t * length, y = glm::dot(d, e2);
-      map.seeds.push_back({mesh.corner_node(c), std::hypot(x, y), wrap_angle(std::atan2(y, x))});
+      // r in space, not in the face's plane: a non-planar face's vertices lie off
+      // that plane, and no path to them is shorter than the straight line.
+      map.seeds.push_back({mesh.corner_node(c), glm::length(d - t * (pb - pa)), wrap_angle(std::atan2(y, x))});
     }
   }
   normal = glm::length(normal) > 0.0 ? glm::normalize(normal) : any_perpendicular(e1);
@@ -295,7 +297,8 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
   for (int k = 0; k < size; ++k) {
     const glm::dvec2 q = plane.flat(pos(k));
     const double x = q.x - p.x, y = q.y - p.y;
-    map.seeds.push_back({mesh.corner_node(begin + k), std::hypot(x, y), wrap_angle(std::atan2(y, x))});
+    // r in space (as for edge points), theta in the best-fit plane.
+    map.seeds.push_back({mesh.corner_node(begin + k), glm::length(pos(k) - plane.lift(p)), wrap_angle(std::atan2(y, x))});
   }
   map.mirror = mesh.is_flipped(f);
   dvec3 frame_e1 = e1;

@@ -41,6 +41,15 @@ void expect_planar_face_source(const Mesh& mesh, int f, glm::dvec3 p) {
   expect_polar(mesh, result, planar_expected(mesh, p, dir), kExact, kExact);
 }
 
+std::string source_name(const Source& s) {
+  switch (s.kind) {
+    case Source::Kind::Vertex: return "vertex source " + std::to_string(s.vertex);
+    case Source::Kind::Edge: return "edge source " + std::to_string(s.edge_a) + "-" + std::to_string(s.edge_b);
+    case Source::Kind::Face: return "face source " + std::to_string(s.face);
+  }
+  return "";
+}
+
 glm::dvec3 face_point(const Mesh& mesh, int f, double wobble) {
   // A point strictly inside a convex face: a weighted average of its vertices.
   glm::dvec3 p(0.0);
@@ -153,6 +162,32 @@ TEST(StarShapedExact, CubeCorner) {
     const Mesh mesh = make_mesh(cube_corner(n));
     const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(0));
     expect_polar(mesh, result, [&](int v) { return cube_corner_expected(mesh.position(v)); }, kExact, kExact);
+  }
+}
+
+// A boundary vertex whose corner angles sum to more than 2*pi (the ruffled fan's
+// apex, a saddle-like vertex cut open): its fan is scaled onto the full turn, and
+// with flat faces around it r and theta are exact at every refinement.
+TEST(StarShapedExact, BoundaryVertexWithExcessAngleIsScaledOntoTheFullTurn) {
+  for (int k = 0; k <= 2; ++k) {
+    SCOPED_TRACE("refinements " + std::to_string(k));
+    const Mesh mesh = make_mesh(ruffled_fan(k));
+    ASSERT_TRUE(mesh.node_is_boundary(0));
+    const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(0));
+    expect_polar(mesh, result, [&](int v) { return ruffled_fan_expected(mesh.position(v)); }, kExact, kExact);
+
+    // A given direction along the last boundary edge: the scaled fan ends at
+    // 2*pi there, so theta = 0 lies along it as along the first edge, and the
+    // result is the default one. The direction falls into the boundary gap, which
+    // the scaling closes; without the gap's own ray it would interpolate across it.
+    GeodesicPolarOptions options;
+    options.direction = ruffled_fan_rim(kRuffleTriangles);
+    const PolarCoordinates along_last = geodesic_polar(mesh, Source::at_vertex(0), options);
+    expect_polar(mesh, along_last, [&](int v) { return ruffled_fan_expected(mesh.position(v)); }, kExact, kExact);
+    // And strictly inside the gap (between the two boundary edges' projections).
+    options.direction = ruffled_fan_rim(0) + ruffled_fan_rim(kRuffleTriangles);
+    const PolarCoordinates in_gap = geodesic_polar(mesh, Source::at_vertex(0), options);
+    expect_polar(mesh, in_gap, [&](int v) { return ruffled_fan_expected(mesh.position(v)); }, kExact, kExact);
   }
 }
 
@@ -446,7 +481,6 @@ TEST(Sweep, EveryFixtureEverySourceKind) {
     const double size = mesh_size(mesh);
     GeodesicPolarSolver solver(mesh);
     GraphDistanceSolver graph(mesh);
-    const bool planar_faces = fixture.name.rfind("nonplanar", 0) != 0;
     std::vector<Source> sources;
     for (int v : {0, mesh.n_vertices() / 2, mesh.n_vertices() - 1}) sources.push_back(Source::at_vertex(v));
     for (int f : {0, mesh.n_faces() / 3, mesh.n_faces() - 1}) {
@@ -455,6 +489,7 @@ TEST(Sweep, EveryFixtureEverySourceKind) {
       sources.push_back(Source::on_face(f, face_point(mesh, f, 0.25)));
     }
     for (const Source& s : sources) {
+      SCOPED_TRACE(source_name(s));
       const PolarCoordinates result = solver.compute(s);
       ASSERT_FALSE(result.vertices.empty());
       // Upper bound: a seeded vertex's r plus the edge-path distance from it.
@@ -474,8 +509,13 @@ TEST(Sweep, EveryFixtureEverySourceKind) {
           for (int c = mesh.face_begin(rs.face); c < mesh.face_end(rs.face); ++c)
             seeds.push_back({mesh.corner_vertex(c), glm::length(mesh.position(mesh.corner_vertex(c)) - p)});
       }
+      // The edge graph starts from a vertex's first fan; at a split vertex that
+      // may not be the fan the source seeds, so those seeds give no bound.
+      std::vector<char> split(mesh.n_vertices(), 0);
+      for (int node = mesh.n_vertices(); node < mesh.n_nodes(); ++node) split[mesh.node_vertex(node)] = 1;
       std::map<int, double> bound;
       for (const auto& [v, r0] : seeds) {
+        if (split[v]) continue;
         const GraphDistances g = graph.compute(v);
         for (size_t k = 0; k < g.vertices.size(); ++k) {
           auto it = bound.find(g.vertices[k]);
@@ -489,9 +529,8 @@ TEST(Sweep, EveryFixtureEverySourceKind) {
         ASSERT_TRUE(std::isfinite(r) && std::isfinite(theta)) << "vertex " << v;
         EXPECT_GE(theta, 0.0);
         EXPECT_LT(theta, kTwoPi);
-        if (planar_faces) {
-          EXPECT_GE(r, glm::length(mesh.position(v) - p) - 1e-9 * size) << "vertex " << v;
-        }
+        // Lower bound on any surface, flat or not: the straight line through space.
+        EXPECT_GE(r, glm::length(mesh.position(v) - p) - 1e-9 * size) << "vertex " << v;
         auto it = bound.find(v);
         if (it != bound.end()) {
           EXPECT_LE(r, it->second * (1 + 1e-9) + 1e-12 * size) << "vertex " << v;

@@ -215,6 +215,19 @@ Arrays folded_grid(int nx, int ny, int fold, double angle) {
   return a;
 }
 
+glm::dvec3 ruffled_fan_rim(int t) {
+  return {std::cos(t * kRuffleStep), std::sin(t * kRuffleStep), t % 2 == 0 ? kRuffleHeight : -kRuffleHeight};
+}
+
+Arrays ruffled_fan(int refinements) {
+  Arrays a = empty_arrays();
+  a.positions.push_back({0.0, 0.0, 0.0});
+  for (int t = 0; t <= kRuffleTriangles; ++t) a.positions.push_back(ruffled_fan_rim(t));
+  for (int t = 0; t < kRuffleTriangles; ++t) add_face(a, {0, 1 + t, 2 + t});
+  for (int k = 0; k < refinements; ++k) a = refine(a);
+  return a;
+}
+
 Arrays icosphere(int refinements) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   Arrays a = empty_arrays();
@@ -288,6 +301,25 @@ Arrays moebius(int n) {
   return a;
 }
 
+Arrays flat_moebius(int nx) {
+  Arrays a = triangle_grid(nx, 1);
+  const int w = nx + 1;
+  const int s = 0, r = w, p = nx, q = w + nx;  // (0,0), (0,1), (nx,0), (nx,1)
+  add_face(a, {p, r, s});
+  add_face(a, {p, s, q});
+  return a;
+}
+
+Arrays saddle(int n, double curvature) {
+  Arrays a = triangle_grid(n, n, 2.0 / n);
+  for (auto& p : a.positions) {
+    p.x -= 1.0;
+    p.y -= 1.0;
+    p.z = curvature * (p.x * p.x - p.y * p.y);
+  }
+  return a;
+}
+
 Arrays transformed(const Arrays& a, const std::function<glm::dvec3(const glm::dvec3&)>& map) {
   Arrays b = a;
   for (auto& p : b.positions) p = map(p);
@@ -309,6 +341,9 @@ std::vector<NamedMesh> all_fixtures() {
   out.push_back({"folded_grid", folded_grid(6, 4, 3, 1.0)});
   out.push_back({"icosphere", icosphere(2)});
   out.push_back({"noisy_grid", noisy_grid(8, 0.01, 3)});
+  out.push_back({"ruffled_fan", ruffled_fan(2)});
+  out.push_back({"flat_moebius", flat_moebius(8)});
+  out.push_back({"moebius", moebius(12)});
   {
     // Degenerate triangles: a vertex moved onto its neighbour's edge line (zero area),
     // another onto its neighbour (zero-length edge), a column squashed into needles.

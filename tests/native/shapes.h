@@ -38,6 +38,16 @@ Arrays hemisphere(int refinements);
 Arrays cube_corner(int n);
 /// A grid folded along the line x = fold: the part x > fold rises at `angle` radians.
 Arrays folded_grid(int nx, int ny, int fold, double angle);
+/// An open fan of `kRuffleTriangles` triangles around the apex (0,0,0), whose rim
+/// R_t = (cos phi_t, sin phi_t, kRuffleHeight * (-1)^t), phi_t = t * kRuffleStep,
+/// zig-zags up and down: the apex is a boundary vertex whose corner angles sum to
+/// more than 2*pi (a saddle-like vertex cut open), refined dyadically. Each face
+/// is flat, so geodesics from the apex are straight within the faces.
+constexpr int kRuffleTriangles = 8;
+constexpr double kRuffleStep = 0.9 * 2.0 * 3.141592653589793238462643383279 / kRuffleTriangles;
+constexpr double kRuffleHeight = 0.6;
+Arrays ruffled_fan(int refinements);
+glm::dvec3 ruffled_fan_rim(int t);
 /// Subdivided icosahedron on the unit sphere.
 Arrays icosphere(int refinements);
 /// Grid with z = amplitude * (deterministic noise).
@@ -49,6 +59,14 @@ Arrays grid_with_fin();
 Arrays bowtie();
 /// A Moebius strip of n quads.
 Arrays moebius(int n);
+/// A flat Moebius strip: triangle_grid(nx, 1) in z = 0 whose ends are glued with a
+/// half twist by two triangles (nx,0)-(0,1)-(0,0) and (nx,0)-(0,0)-(nx,1). The twist
+/// triangles agree with the strip at x = nx and disagree at x = 0, so the one
+/// orientation cut falls on the edge (0,0)-(0,1); the strip itself stays clean.
+Arrays flat_moebius(int nx);
+/// z = curvature * (x^2 - y^2) over triangle_grid(n, n) on [-1, 1]^2: negative
+/// Gaussian curvature everywhere, vertex (n/2, n/2) at the saddle point.
+Arrays saddle(int n, double curvature);
 
 /// 1-to-4 midpoint subdivision of a triangle mesh; the corner sub-triangle of
 /// each face's first vertex comes first, so the lowest face at a vertex keeps its role.

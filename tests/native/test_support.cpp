@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "dgpc/errors.h"
+#include "shapes.h"
 
 namespace dgpc::test {
 
@@ -56,6 +57,24 @@ Expected cube_corner_expected(const glm::dvec3& p) {
   if (p.z == 0.0) e.theta = s * std::atan2(p.y, p.x);
   else if (p.x == 0.0) e.theta = s * (kPi / 2 + std::atan2(p.z, p.y));
   else e.theta = s * (kPi + std::atan2(p.x, p.z));
+  return e;
+}
+
+Expected ruffled_fan_expected(const glm::dvec3& p) {
+  auto corner = [](const glm::dvec3& a, const glm::dvec3& b) {
+    return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+  };
+  double total = 0.0;
+  for (int t = 0; t < kRuffleTriangles; ++t) total += corner(ruffled_fan_rim(t), ruffled_fan_rim(t + 1));
+  // Each face projects onto its own azimuth sector [t, t + 1) * kRuffleStep.
+  double azimuth = std::fmod(std::atan2(p.y, p.x) + kTwoPi, kTwoPi);
+  if (azimuth > kRuffleTriangles * kRuffleStep + 0.5 * (kTwoPi - kRuffleTriangles * kRuffleStep)) azimuth = 0.0;  // -0
+  const int sector = std::clamp(static_cast<int>(azimuth / kRuffleStep), 0, kRuffleTriangles - 1);
+  double before = 0.0;
+  for (int t = 0; t < sector; ++t) before += corner(ruffled_fan_rim(t), ruffled_fan_rim(t + 1));
+  Expected e;
+  e.r = glm::length(p);
+  e.theta = kTwoPi / total * (before + corner(ruffled_fan_rim(sector), p));
   return e;
 }
 

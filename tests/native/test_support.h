@@ -51,6 +51,10 @@ Expected cone_apex_expected(const glm::dvec3& p);
 /// angles scaled by 4/3.
 Expected cube_corner_expected(const glm::dvec3& p);
 
+/// The ruffled fan (shapes.h ruffled_fan()) from its apex: r = |p|, theta the
+/// unfolded angle from R_0, scaled by 2*pi over the (more than 2*pi) corner angles.
+Expected ruffled_fan_expected(const glm::dvec3& p);
+
 /// Calls `body` and expects InvalidInput whose message contains `needle`.
 void expect_invalid(const std::function<void()>& body, const std::string& needle);
 
