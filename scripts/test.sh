@@ -9,4 +9,4 @@ bash "$root/scripts/build_extension.sh" > /dev/null  # the packages, for the ins
 rm -rf "$root/build/extension_user"
 ctest_bin=$(command -v /usr/bin/ctest || command -v ctest)
 cd "$root/build"
-"$ctest_bin" --output-on-failure -j2
+DGPC_REQUIRE_FIXTURES=1 "$ctest_bin" --output-on-failure -j2  # it fetched the meshes and made .venv: nothing may skip

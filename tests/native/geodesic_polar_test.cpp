@@ -95,9 +95,15 @@ TEST(PlanarExact, QuadGrid) {
 }
 
 TEST(PlanarExact, JitteredTriangleGrid) {
-  for (unsigned seed : {1u, 2u, 3u}) {
+  // Seeds 14 and 15 pin the default eps = 1e-12: there a vertex first gets a
+  // Dijkstra value from a nearly collinear neighbour, which the exact update later
+  // improves by less than 1e-9 relatively. With eps = 1e-9 it keeps that
+  // neighbour's theta, off by up to 2e-5 (from vertex 33, and from vertex 0).
+  for (unsigned seed : {1u, 2u, 3u, 14u, 15u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
     const Mesh mesh = make_mesh(jittered_grid(10, 10, 0.22, seed));
     expect_planar_exact(mesh, 5 * 11 + 5, 11 * 3, 10);
+    expect_planar_vertex_source(mesh, 0);
   }
 }
 
@@ -432,6 +438,38 @@ TEST(Defects, FinFlippedFaceAndBowTieStayExactOnTheCleanSide) {
   }
 }
 
+TEST(Defects, MoebiusStripIsCutAndTheCleanSideIsExact) {
+  // A flat strip glued into a Moebius strip by two twist triangles: the one
+  // orientation cut falls on the edge (0, 9) at x = 0, between the strip and the
+  // twist. The strip is a convex rectangle, so every geodesic from a point on it
+  // is straight, and no path through the twist is shorter than the straight line.
+  const int nx = 8, w = nx + 1;
+  const Mesh mesh = make_mesh(flat_moebius(nx));
+  ASSERT_EQ(mesh.defects().orientation_cuts, 1);
+  expect_invalid([&] { make_mesh(flat_moebius(nx), MeshOptions{true}); }, "is oriented against face");
+  GeodesicPolarSolver solver(mesh);
+  for (int s : {4, w + 3, w + 6}) {
+    SCOPED_TRACE("vertex source " + std::to_string(s));
+    const glm::dvec3 ref = mesh.position(default_reference_vertex(mesh, s)) - mesh.position(s);
+    expect_polar(mesh, solver.compute(Source::at_vertex(s)), planar_expected(mesh, mesh.position(s), ref), kExact,
+                 kExact);
+  }
+  {
+    SCOPED_TRACE("edge source");
+    const PolarCoordinates on_edge = solver.compute(Source::on_edge(3, 4, 0.25));
+    expect_polar(mesh, on_edge, planar_expected(mesh, {3.25, 0.0, 0.0}, {1, 0, 0}), kExact, kExact);
+  }
+  {
+    SCOPED_TRACE("face source");
+    const int f = 2 * 5;  // the strip's cell 5, lower triangle (5, 6, 15)
+    const glm::dvec3 p = face_point(mesh, f, 0.3);
+    const PolarCoordinates on_face = solver.compute(Source::on_face(f, p));
+    const glm::dvec3 dir = mesh.position(mesh.corner_vertex(mesh.face_begin(f) + 1)) -
+                           mesh.position(mesh.corner_vertex(mesh.face_begin(f)));
+    expect_polar(mesh, on_face, planar_expected(mesh, p, dir), kExact, kExact);
+  }
+}
+
 TEST(Defects, FaceHintPicksTheSideOfAFin) {
   // The fin of grid_with_fin() moved to face 0, on the grid's interior edge (24, 25):
   // without a hint the vertex's lowest-index face (the fin) decides; with one, the grid.
@@ -596,6 +634,21 @@ TEST(Validation, SourcesAndOptions) {
   bad = {};
   bad.direction = glm::dvec3(0.0);
   expect_invalid([&] { geodesic_polar(mesh, Source::at_vertex(0), bad); }, "direction must be");
+  bad = {};
+  bad.direction = glm::dvec3(NAN, 0.0, 1.0);
+  expect_invalid([&] { geodesic_polar(mesh, Source::at_vertex(0), bad); }, "direction must be a finite");
+  bad = {};
+  bad.eps = INFINITY;
+  expect_invalid([&] { geodesic_polar(mesh, Source::at_vertex(0), bad); }, "eps must be finite and >= 0");
+  for (double tolerance : {-1e-9, 0.5, std::nan("")}) {
+    bad = {};
+    bad.snap_tolerance = tolerance;
+    expect_invalid([&] { geodesic_polar(mesh, Source::on_face(0, {0.5, 0.25, 0.0}), bad); },
+                   "snap_tolerance must be in [0, 0.5)");
+  }
+  bad = {};
+  bad.snap_tolerance = 0.499;  // just below the limit is accepted
+  EXPECT_NO_THROW(geodesic_polar(mesh, Source::at_vertex(0), bad));
 }
 
 TEST(Snapping, FacePointsNearVerticesAndEdgesSnapRelatively) {

@@ -1,7 +1,9 @@
 #include "dgpc/uv.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -77,24 +79,59 @@ TEST(DecalUv, CoversEveryFaceTheDecalTouches) {
   }
 }
 
-TEST(DecalUv, CurvedSurfaceHasPositiveAndNegativeDistortion) {
-  const Mesh mesh = make_mesh(hemisphere(4));
+// sigma = log(area 3D / area UV) of a geodesic polar map from the source. By
+// the Jacobi equation the map's area element is sqrt(G) = r - K r^3 / 6 + ...,
+// and by comparison sqrt(G) <= r where the Gaussian curvature K >= 0 and >= r
+// where K <= 0: a sphere's faces are compressed (sigma < 0, about log(sin r / r)),
+// a saddle's stretched (sigma > 0, about -K r^2 / 6). Each sign is asserted on
+// every face far enough out (all vertices at r >= 0.4, where |sigma| ~ r^2 / 6 is
+// above the faces' O(h) error); near the source |sigma| stays below the smooth
+// value at the farthest such face reaches, r = 0.4 + 2h = 0.6 (h <= 0.1 here).
+struct DistortionByDistance {
+  std::vector<double> sigma;  // faces whose vertices all lie at r >= 0.4
+  double max_abs_near = 0.0;  // the largest |sigma| of the other faces
+  int folded = 0;
+};
+
+DistortionByDistance distortion_by_distance(const Mesh& mesh, int source, double max_distance) {
   GeodesicPolarOptions options;
   options.direction = decal_right({0, 1, 0}, {0, 0, 1});
-  options.max_distance = 1.2;
-  const PolarCoordinates polar = geodesic_polar(mesh, Source::at_vertex(0), options);
+  options.max_distance = max_distance;
+  const PolarCoordinates polar = geodesic_polar(mesh, Source::at_vertex(source), options);
   const DecalOptions decal{2.0, 0.0};
   const DecalUV uv = decal_uv(mesh, polar, decal);
   const FaceDistortion sigma = face_distortion(mesh, uv, polar, decal);
-  // Geodesic polar maps of a sphere compress area: the image is stretched less
-  // than the surface, so 3D area < UV area away from the pole.
-  double min_sigma = 0.0;
-  for (size_t f = 0; f < sigma.sigma.size(); ++f) {
-    EXPECT_FALSE(sigma.folded[f]);
-    min_sigma = std::min(min_sigma, sigma.sigma[f]);
-    EXPECT_LT(sigma.sigma[f], 1e-2);
+  std::vector<double> r(mesh.n_vertices(), -1.0);
+  for (size_t k = 0; k < polar.vertices.size(); ++k) r[polar.vertices[k]] = polar.distance[k];
+  DistortionByDistance out;
+  for (size_t f = 0; f < uv.faces.size(); ++f) {
+    out.folded += sigma.folded[f];
+    double nearest = kInfinity;
+    for (int c = mesh.face_begin(uv.faces[f]); c < mesh.face_end(uv.faces[f]); ++c)
+      nearest = std::min(nearest, r[mesh.corner_vertex(c)]);
+    if (nearest >= 0.4) out.sigma.push_back(sigma.sigma[f]);
+    else out.max_abs_near = std::max(out.max_abs_near, std::abs(sigma.sigma[f]));
   }
-  EXPECT_LT(min_sigma, -0.05);
+  return out;
+}
+
+TEST(DecalUv, CurvedSurfaceHasPositiveAndNegativeDistortion) {
+  // Unit hemisphere, K = 1, from the pole: log(sin 0.4 / 0.4) = -0.027 at r = 0.4.
+  const DistortionByDistance sphere = distortion_by_distance(make_mesh(hemisphere(4)), 0, 1.2);
+  EXPECT_EQ(sphere.folded, 0);
+  ASSERT_GT(sphere.sigma.size(), 100u);
+  for (double sigma : sphere.sigma) EXPECT_LT(sigma, 0.0);
+  EXPECT_LT(*std::min_element(sphere.sigma.begin(), sphere.sigma.end()), std::log(std::sin(1.0) / 1.0));
+  // The saddle z = (x^2 - y^2) / 2, K = -1 at the saddle point (-1/(1 + x^2 + y^2)^2
+  // elsewhere): sigma ~ r^2 / 6 = 0.027 at r = 0.4.
+  const int n = 32;
+  const DistortionByDistance saddle_map = distortion_by_distance(make_mesh(saddle(n, 0.5)), (n / 2) * (n + 1) + n / 2, 0.9);
+  EXPECT_EQ(saddle_map.folded, 0);
+  ASSERT_GT(saddle_map.sigma.size(), 100u);
+  for (double sigma : saddle_map.sigma) EXPECT_GT(sigma, 0.0);
+  // Near the source both maps are close to isometric: |K| r^2 / 6 at r = 0.6.
+  EXPECT_LT(sphere.max_abs_near, 0.6 * 0.6 / 6);
+  EXPECT_LT(saddle_map.max_abs_near, 0.6 * 0.6 / 6);
 }
 
 TEST(DecalUv, BadArgumentsAreRefused) {
@@ -102,6 +139,26 @@ TEST(DecalUv, BadArgumentsAreRefused) {
   const Mesh mesh = make_mesh(triangle_grid(2, 2));
   const PolarCoordinates polar = geodesic_polar(mesh, Source::at_vertex(4));
   expect_invalid([&] { decal_uv(mesh, polar, DecalOptions{0.0, 0.0}); }, "decal size must be finite and > 0");
+  expect_invalid([&] { decal_uv(mesh, polar, DecalOptions{INFINITY, 0.0}); }, "decal size must be finite and > 0");
+  expect_invalid([&] { decal_uv(mesh, polar, DecalOptions{1.0, NAN}); }, "decal rotation must be finite");
+  // Polar input that no query returns: arrays of different lengths, or vertices
+  // of another, larger mesh.
+  for (int which = 0; which < 2; ++which) {
+    PolarCoordinates broken = polar;
+    (which == 0 ? broken.distance : broken.angle).pop_back();
+    expect_invalid([&] { decal_uv(mesh, broken, DecalOptions{1.0, 0.0}); },
+                   "polar coordinates are inconsistent: vertices, distance and angle differ in length");
+  }
+  const Mesh larger = make_mesh(triangle_grid(4, 4));
+  const PolarCoordinates other = geodesic_polar(larger, Source::at_vertex(20));
+  expect_invalid([&] { decal_uv(mesh, other, DecalOptions{1.0, 0.0}); },
+                 "polar coordinates name vertex 9, out of range for this mesh's 9 vertices (computed on another mesh?)");
+  PolarCoordinates negative = polar;
+  negative.vertices[0] = -1;
+  expect_invalid([&] { decal_uv(mesh, negative, DecalOptions{1.0, 0.0}); }, "polar coordinates name vertex -1");
+  // decal_uv leaves no state behind after refusing: the next call is exact.
+  const DecalUV uv = decal_uv(mesh, polar, DecalOptions{2.0, 0.0});
+  EXPECT_EQ(uv.faces.size(), 8u);
 }
 
 TEST(NearestSurfacePoint, ProjectsAndSnaps) {
@@ -123,6 +180,10 @@ TEST(NearestSurfacePoint, ProjectsAndSnaps) {
   EXPECT_EQ(polygons.face_size(hex.face), 6);
   EXPECT_NEAR(glm::length(hex.point - glm::dvec3(1.0, 2.5, 0.0)), 0.0, 1e-15);
   expect_invalid([&] { nearest_surface_point(mesh, {NAN, 0, 0}); }, "not finite");
+  for (double tolerance : {-0.1, 0.5, std::nan("")}) {
+    expect_invalid([&] { nearest_surface_point(mesh, {1, 1, 1}, tolerance); }, "snap_tolerance must be in [0, 0.5)");
+    expect_invalid([&] { SurfaceLocator(mesh).nearest({1, 1, 1}, tolerance); }, "snap_tolerance must be in [0, 0.5)");
+  }
 }
 
 TEST(NearestSurfacePoint, IsolatedVerticesAreNotOnTheSurface) {
