@@ -42,10 +42,32 @@ check "17 significant digits" grep -q $'^32\t1.4142135623730951\t' "$tmp/out"
 check "stats line last" grep -Eq '^reached=49 popped=[0-9]+ step_ratio=[0-9.]+ ms=[0-9.]+$' <(tail -n 1 "$tmp/err")
 
 # --- edge and face sources, radius, direction, OFF polygons.
+# polar_ok X0 Y0 THETA0 RADIUS FILE: every line of a vertex closer than RADIUS to
+# (X0, Y0) is the Euclidean polar coordinates of its grid vertex about that point,
+# theta measured from the direction at angle THETA0, to 1e-12 (theta where
+# r > 1e-9, on the circle); farther lines are never below the Euclidean distance.
+polar_ok() {
+  awk -F'\t' -v x0="$1" -v y0="$2" -v t0="$3" -v radius="$4" 'function abs(v) { return v < 0 ? -v : v }
+    { pi = 3.141592653589793; x = $1 % 7 - x0; y = int($1 / 7) - y0; r = sqrt(x * x + y * y)
+      if ($3 < 0 || $3 >= 2 * pi || $2 < r - 1e-12) bad = 1
+      if (r >= radius) next
+      if (abs($2 - r) > 1e-12) bad = 1
+      if (r > 1e-9) { d = $3 - (atan2(y, x) - t0); d -= 2 * pi * int(d / (2 * pi)); if (d < 0) d += 2 * pi
+                      if (d > 1e-12 && 2 * pi - d > 1e-12) bad = 1 } }
+    END { exit bad || NR == 0 }' "$5"
+}
+# Edge point (3.5, 3), radius 1.2: exact values inside it, theta = 0 along a -> b = +x;
+# every vertex closer than the radius is there, and nothing beyond the vertices
+# one edge further out.
 "$dgpc" polar "$tmp/grid.obj" --edge 24 25 0.5 --radius 1.2 > "$tmp/out" 2> "$tmp/err"
-check "edge source within radius" awk -F'\t' '$2 > 3 { bad = 1 } END { exit bad || NR == 0 || NR >= 49 }' "$tmp/out"
+check "edge source: exact within the radius" polar_ok 3.5 3 0 1.2 "$tmp/out"
+check "edge source: every vertex within the radius" awk -F'\t' 'BEGIN { for (v = 0; v < 49; v++) {
+    x = v % 7 - 3.5; y = int(v / 7) - 3; if (sqrt(x * x + y * y) < 1.2) want[v] = 1 } }
+  { delete want[$1]; if ($2 > 1.2 + 2 * sqrt(2)) bad = 1 } END { for (v in want) bad = 1; exit bad || NR >= 49 }' "$tmp/out"
+# Face point (0.6, 0.3) in face 0 with direction +y: theta = 0 along +y.
 "$dgpc" polar "$tmp/grid.obj" --face 0 0.6 0.3 0 --direction 0 1 0 > "$tmp/out" 2> /dev/null
-check "face source with direction" grep -Eq $'^0\t0.67082039324993[0-9]*\t' "$tmp/out"
+check "face source with direction: one line per vertex" test "$(wc -l < "$tmp/out")" -eq 49
+check "face source with direction: theta from +y" polar_ok 0.6 0.3 1.5707963267948966 100 "$tmp/out"
 "$dgpc" polar "$tmp/quad.off" --vertex 0 > "$tmp/out" 2> /dev/null
 check "OFF quad: diagonal r = sqrt 2" grep -q $'^2\t1.4142135623730951\t0.78539816339744' "$tmp/out"
 
