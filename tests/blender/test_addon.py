@@ -295,6 +295,12 @@ def test_view_up_along_the_normal_falls_back(scene):
     request = stamping.StampRequest(core.StampSettings(size=1.0, up=(0.0, 0.0, 1.0), up_is_hint=True),
                                     base="POINT", point=(1.0, 1.0, 0.0))
     stamping.stamp_object(obj, request)  # looking straight down: up falls back to +Y
+    # Up +Y on the +Z-facing grid: right = up x normal = +X, so u follows x and v follows y.
+    uv = corner_uvs(obj.data, "Decal")
+    xyz, _ = corner_positions(obj.data)
+    covered = uv[:, 0] != -1.0
+    assert covered.sum() >= 4 * 4
+    np.testing.assert_allclose(uv[covered], 0.5 + (xyz[covered, :2] - [1.0, 1.0]) / 1.0, atol=1e-6)
     strict = stamping.StampRequest(core.StampSettings(size=1.0, up=(0.0, 0.0, 1.0)), base="POINT",
                                    point=(1.0, 1.0, 0.0))
     with pytest.raises(ValueError, match="parallel to the surface normal"):

@@ -1,0 +1,202 @@
+"""Every error report of the add-on and the background scripts, in background
+Blender (3.4, bpy 4.5, bpy 5.x): the message names what is wrong, and a refused
+stamp leaves the mesh as it was."""
+
+import os
+import sys
+
+import bpy  # first: the bpy module puts addon_utils on sys.path
+import numpy as np
+import pytest
+
+from conftest import grid_object
+
+SCRIPTS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "blender_scripts")
+
+
+def stamp(**kwargs):
+    return bpy.ops.dgpc.stamp_decal("EXEC_DEFAULT", **kwargs)
+
+
+def untouched(mesh, layer="Decal"):
+    """Nothing of a stamp on `layer` was written."""
+    return layer not in mesh.uv_layers and not any(
+        name in mesh.attributes for name in (f"{layer}_distortion", f"{layer}_distance", f"{layer}_angle"))
+
+
+# === The operator and stamping.stamp_object.
+
+def test_empty_uv_layer_name(scene):
+    obj = grid_object(n=2)
+    with pytest.raises(RuntimeError, match="the UV layer name is empty"):
+        stamp(size=1.0, base="CURSOR", uv_layer="")
+    assert len(obj.data.uv_layers) == 0
+
+
+def test_no_vertex_selected(scene):
+    obj = grid_object(n=2)
+    for v in obj.data.vertices:
+        v.select = False
+    with pytest.raises(RuntimeError, match="no vertex is selected"):
+        stamp(size=1.0, base="VERTEX")
+    assert untouched(obj.data)
+
+
+def test_unknown_base_point_mode(scene):
+    from dgpc_decal import core, stamping
+
+    obj = grid_object(n=2)
+    request = stamping.StampRequest(core.StampSettings(size=1.0), base="SOMEWHERE")
+    with pytest.raises(ValueError, match="unknown base point mode 'SOMEWHERE'"):
+        stamping.stamp_object(obj, request)
+    assert untouched(obj.data)
+
+
+def test_uv_name_taken_by_a_non_uv_attribute(scene):
+    obj = grid_object(n=2)
+    attr = obj.data.attributes.new(name="Sticker", type="FLOAT", domain="POINT")
+    attr.data.foreach_set("value", np.arange(9, dtype=np.float32))
+    with pytest.raises(RuntimeError, match="'Sticker' is already a non-UV attribute of the mesh"):
+        stamp(size=1.0, base="CURSOR", uv_layer="Sticker")
+    values = np.empty(9, dtype=np.float32)
+    obj.data.attributes["Sticker"].data.foreach_get("value", values)
+    np.testing.assert_array_equal(values, np.arange(9))  # the user's data is intact
+    assert obj.data.attributes["Sticker"].data_type == "FLOAT"
+    assert untouched(obj.data, "Sticker")
+
+
+def test_a_ninth_uv_map_is_refused(scene):
+    obj = grid_object(n=2)
+    for k in range(8):
+        obj.data.uv_layers.new(name=f"UV{k}")
+    assert len(obj.data.uv_layers) == 8
+    with pytest.raises(RuntimeError, match="cannot add UV layer 'Decal': the mesh already has the maximum of 8 UV maps"):
+        stamp(size=1.0, base="CURSOR")
+    assert untouched(obj.data)
+    # One of the eight, named: it is the user's choice to stamp into it.
+    assert stamp(size=1.0, base="CURSOR", uv_layer="UV3") == {"FINISHED"}
+    assert len(obj.data.uv_layers) == 8
+
+
+def test_unexpected_errors_are_reported_not_raised(scene, monkeypatch):
+    from dgpc_decal import stamping
+
+    def broken(obj, request, context=None):
+        raise KeyError("boom")
+
+    monkeypatch.setattr(stamping, "stamp_object", broken)
+    grid_object(n=2)
+    with pytest.raises(RuntimeError, match="dgpc: unexpected error: KeyError: 'boom'"):
+        stamp(size=1.0, base="CURSOR")
+
+
+# === bl_mesh's own guards (the writes refuse even when called directly).
+
+def test_writes_refuse_names_of_other_kinds(scene):
+    from dgpc_decal import bl_mesh
+
+    mesh = grid_object(n=2).data
+    mesh.attributes.new(name="Sticker", type="FLOAT", domain="POINT")
+    with pytest.raises(ValueError, match="'Sticker' is already a non-UV attribute"):
+        bl_mesh.write_uv(mesh, "Sticker", np.zeros((len(mesh.loops), 2)))
+    mesh.attributes.new(name="Mask", type="INT", domain="POINT")
+    with pytest.raises(ValueError, match="attribute 'Mask' already exists as INT on POINT"):
+        bl_mesh.write_point_floats(mesh, "Mask", np.zeros(len(mesh.vertices)))
+    with pytest.raises(ValueError, match="attribute 'Mask' already exists as INT on POINT"):
+        bl_mesh.write_corner_colors(mesh, "Mask", np.zeros((len(mesh.loops), 4)))
+    assert mesh.attributes["Mask"].data_type == "INT" and "Sticker" not in mesh.uv_layers
+
+
+class _Elements:
+    """A stand-in for a bpy collection: a length and foreach_get of fixed values."""
+
+    def __init__(self, n, **values):
+        self.n, self.values = n, values
+
+    def __len__(self):
+        return self.n
+
+    def foreach_get(self, name, out):
+        out[:] = self.values[name]
+
+
+def test_corners_out_of_face_order_are_refused():
+    from dgpc_decal import bl_mesh
+
+    class Mesh:  # two triangles whose corners Blender would never store like this
+        vertices = _Elements(4, co=np.zeros(12))
+        loops = _Elements(6, vertex_index=[0, 1, 2, 0, 2, 3])
+        polygons = _Elements(2, loop_start=[3, 0])
+        edges = _Elements(5)
+        attributes = {}
+
+    with pytest.raises(ValueError, match="faces' corners are not stored contiguously in face order"):
+        bl_mesh.read_arrays(Mesh())
+
+
+# === The background script's errors: one line each, exit code 1 (usage: 2).
+
+@pytest.fixture
+def stamp_decal():
+    sys.path.insert(0, SCRIPTS)
+    import stamp_decal as module
+
+    yield module
+    sys.path.remove(SCRIPTS)
+
+
+def one_line_error(capsys, module, argv):
+    with pytest.raises(SystemExit) as exit_info:
+        module.main(argv)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("stamp_decal: error:"), err
+    return exit_info.value.code, err[0]
+
+
+def test_script_job_errors(scene, stamp_decal, tmp_path, capsys):
+    grid_object(n=2)
+    bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cases = [
+        ({"object": "Camera", "vertex": 0, "size": 1}, "job 0: object 'Camera' is a CAMERA, not a mesh"),
+        ({"object": "Grid", "vertex": 0}, "job 0: the job has no size"),
+        ({"object": "Grid", "size": 1}, "job 0: the job needs cursor, point or vertex"),
+        ({"object": "Grid", "point": 5, "size": 1}, "job 0: TypeError: "),  # any other error: named by its type
+    ]
+    for job, message in cases:
+        jobs = tmp_path / "jobs.json"
+        jobs.write_text('{"jobs": [%s]}' % __import__("json").dumps(job))
+        code, line = one_line_error(capsys, stamp_decal, ["--batch", str(jobs)])
+        assert code == 1 and message in line, line
+
+
+def test_script_batch_file_errors(scene, stamp_decal, tmp_path, capsys):
+    bad = tmp_path / "bad.json"
+    for text, message in (('{"jobs": [1, 2]}', "'jobs' must be a list of objects"),
+                          ('{"jobs": {"object": "Grid"}}', "'jobs' must be a list of objects"),
+                          ('{"work": []}', "'jobs'"),
+                          ("not json", "Expecting value")):
+        bad.write_text(text)
+        code, line = one_line_error(capsys, stamp_decal, ["--batch", str(bad)])
+        assert code == 1 and line.startswith(f"stamp_decal: error: {bad}: ") and message in line, line
+    code, line = one_line_error(capsys, stamp_decal, ["--batch", str(tmp_path / "missing.json")])
+    assert code == 1 and "No such file or directory" in line
+
+
+def test_script_usage_errors(scene, stamp_decal, capsys):
+    for argv, message in ((["--vertex", "0"], "give --object and --size (or --batch)"),
+                          (["--object", "Grid", "--size", "1"], "give one of --cursor, --point X Y Z, --vertex K")):
+        with pytest.raises(SystemExit) as exit_info:
+            stamp_decal.main(argv)
+        assert exit_info.value.code == 2
+        assert message in capsys.readouterr().err
+
+
+def test_script_without_a_built_addon(monkeypatch, tmp_path):
+    sys.path.insert(0, SCRIPTS)
+    try:
+        import _addon_path
+    finally:
+        sys.path.remove(SCRIPTS)
+    monkeypatch.setattr(_addon_path, "ADDON_PATH", str(tmp_path))
+    with pytest.raises(SystemExit, match=f"dgpc: no built add-on in {tmp_path}; run `bash scripts/build.sh` first"):
+        _addon_path.install()
