@@ -52,7 +52,10 @@ def needs_potpourri3d(test):
                 env={**os.environ, CHILD: "1"}, capture_output=True, text=True)
             assert child.returncode == 0, child.stdout + child.stderr
             return None
-        pytest.skip("potpourri3d is neither importable here nor in .venv (scripts/setup.sh installs it)")
+        why = "potpourri3d is neither importable here nor in .venv (scripts/setup.sh installs it)"
+        if os.environ.get("DGPC_REQUIRE_FIXTURES") == "1":  # scripts/test.sh made .venv: it must be there
+            pytest.fail(why)
+        pytest.skip(why)
 
     return run
 
@@ -260,24 +263,32 @@ def test_local_disks_of_planar_methods_on_a_jittered_plane_are_machine_precision
 @needs_potpourri3d
 def test_vector_heat_mapping_on_a_planar_grid():
     """Within r <= 0.3 of the source, the log map mapped onto DGPC's convention is the
-    Euclidean polar map up to the heat method's own error: tight at an interior vertex
-    (2 pi / angle sum, x axis off DGPC's reference edge), looser at a boundary vertex
-    (pi / angle sum)."""
+    Euclidean polar map up to the heat method's own error, bounded in the mesh spacing h
+    (geometry-central diffuses for t = h^2): below h^2, and at least 4x smaller at h/2
+    (second order), at an interior vertex (2 pi / angle sum, x axis off DGPC's reference
+    edge), one off-centre and a boundary vertex (pi / angle sum)."""
     from evaluation.vector_heat import VectorHeatLogMap
 
-    m = meshes.triangle_grid(20, 20, 0.05)
-    vh = VectorHeatLogMap(m)
-    for v, bound, boundary in ((220, 1e-5, False), (10, 1e-3, True), (21 * 9 + 11, 1e-5, False)):
-        frame = vh.frame(v)
-        assert frame.boundary == boundary and frame.basis_error < 1e-12
-        expected_scale = (math.pi if boundary else TWO_PI) / frame.angle_sum
-        assert frame.gc_scale == pytest.approx(expected_scale, rel=1e-12)
-        r, t = vh.compute(v)
-        r0, t0 = plane_polar(m.positions, v, default_reference(m, v))
-        near = (r0 > 0) & (r0 <= 0.3)
-        assert measures.angle_difference(t[near], t0[near]).max() < bound, v
-        assert np.abs(r - r0)[near].max() < bound, v
-    assert vh.frame(220).ref_raw != 0  # the offset between the two x axes is exercised
+    errors = {}
+    for n in (10, 20):
+        h = 1.0 / n
+        m = meshes.triangle_grid(n, n, h)
+        vh = VectorHeatLogMap(m)
+        centre = (n // 2) * (n + 1) + n // 2
+        for name, v, boundary in (("centre", centre, False), ("off-centre", centre - n, False),
+                                  ("boundary", n // 2, True)):
+            frame = vh.frame(v)
+            assert frame.boundary == boundary and frame.basis_error < 1e-12
+            expected_scale = (math.pi if boundary else TWO_PI) / frame.angle_sum
+            assert frame.gc_scale == pytest.approx(expected_scale, rel=1e-12)
+            r, t = vh.compute(v)
+            r0, t0 = plane_polar(m.positions, v, default_reference(m, v))
+            near = (r0 > 0) & (r0 <= 0.3)
+            errors[n, name] = max(measures.angle_difference(t[near], t0[near]).max(), np.abs(r - r0)[near].max())
+            assert errors[n, name] < h * h, (n, name, errors[n, name])
+        assert vh.frame(centre).ref_raw != 0  # the offset between the two x axes is exercised
+    for name in ("centre", "off-centre", "boundary"):
+        assert errors[20, name] <= errors[10, name] / 4, (name, errors[10, name], errors[20, name])
 
 
 @needs_potpourri3d
@@ -307,10 +318,16 @@ def test_vector_heat_mapping_is_intrinsic():
 @needs_potpourri3d
 def test_vector_heat_on_the_cone_apex():
     """Curved, interior source: the mapped angles are the cone's exact polar angles up
-    to the heat method's error (about 1.5e-3 on cone^3)."""
-    m = meshes.cone(3)
-    r_ref, t_ref = experiments.cone_reference(m)
-    e = measures.point_errors(r_ref, t_ref, *polar_everywhere("VHM", m, 0))
-    assert e.a_max < 5e-3 and e.a_avg < 1e-3
+    to the heat method's error, bounded in the mesh spacing h (the longest edge): below
+    h^2 and shrinking under refinement. (Its distances are not compared: near the apex
+    the heat method's distance keeps an error of ~0.07 at every refinement.)"""
+    previous = math.inf
+    for k in (2, 3, 4):
+        m = meshes.cone(k)
+        h = math.sqrt(2) / 2 ** k  # the slant edges, the longest
+        r_ref, t_ref = experiments.cone_reference(m)
+        e = measures.point_errors(r_ref, t_ref, *polar_everywhere("VHM", m, 0))
+        assert e.a_max < h * h and e.a_max < previous, (k, e.a_max)
+        previous = e.a_max
     local = methods.VHM(m).query(0, max_distance=0.5)
     assert 0 < len(local.vertices) < m.n_vertices and local.distance.max() <= 0.5
