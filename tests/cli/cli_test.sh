@@ -30,6 +30,7 @@ check() {  # check NAME COMMAND...: the command must succeed
 {
   echo "OFF"; echo "4 1 0"; echo "0 0 0"; echo "1 0 0"; echo "1 1 0"; echo "0 1 0"; echo "4 0 1 2 3"
 } > "$tmp/quad.off"
+cp "$tmp/quad.off" "$tmp/quad.off.ply"
 
 # --- polar from the centre vertex: 49 lines, r = Euclidean distance to 1e-12.
 "$dgpc" polar "$tmp/grid.obj" --vertex 24 --repeat 3 > "$tmp/out" 2> "$tmp/err"
@@ -90,6 +91,26 @@ expect_error "missing file" 1 "cannot open file" polar "$tmp/none.obj" --vertex 
 expect_error "no such edge" 1 "share no edge" polar "$tmp/grid.obj" --edge 0 48 0.5
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n' > "$tmp/bad.obj"
 expect_error "bad index" 1 "face 0 uses vertex 3, out of range" polar "$tmp/bad.obj" --vertex 0
+expect_error "no command" 2 "missing command"
+expect_error "unknown command" 2 "unknown command 'polr'" polr "$tmp/grid.obj"
+expect_error "bad integer" 2 "--vertex expects an integer, got '1.5'" polar "$tmp/grid.obj" --vertex 1.5
+expect_error "missing value" 2 "missing value for --radius" polar "$tmp/grid.obj" --vertex 1 --radius
+expect_error "repeat below 1" 2 "--repeat must be at least 1" polar "$tmp/grid.obj" --vertex 1 --repeat 0
+expect_error "info: unknown option" 2 "unknown option '--vertex'" info "$tmp/grid.obj" --vertex 1
+expect_error "info: no mesh" 2 "missing MESH" info
+expect_error "unknown format" 1 "unknown mesh format '.ply' (expected .obj or .off)" info "$tmp/quad.off.ply"
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n' > "$tmp/zero.obj"  # OBJ indices start at 1: tinyobjloader's message
+expect_error "OBJ parse error" 1 "$tmp/zero.obj: Failed parse" info "$tmp/zero.obj"
+# OFF files that end early or hold no counts, no face size, a bad vertex index.
+off_error() {  # off_error NAME NEEDLE CONTENT
+  printf '%b' "$3" > "$tmp/$1.off"
+  expect_error "OFF $1" 1 "$tmp/$1.off$2" info "$tmp/$1.off"
+}
+off_error truncated ": unexpected end of file after line 3" 'OFF\n3 1 0\n0 0 0\n'
+off_error no-counts ":2: expected vertex and face counts" 'OFF\n3\n0 0 0\n'
+off_error negative ":2: invalid vertex or face count" 'OFF\n-3 1 0\n'
+off_error face-size ":6: expected a vertex count for face 0" 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\nx 0 1 2\n'
+off_error index ":6: face 0 has vertex index -5" 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 -5\n'
 
 # --- tolerated defects: a warning line before the stats; --strict refuses.
 cp "$tmp/grid.obj" "$tmp/fin.obj"

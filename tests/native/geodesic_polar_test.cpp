@@ -646,6 +646,9 @@ TEST(Validation, SourcesAndOptions) {
     expect_invalid([&] { geodesic_polar(mesh, Source::on_face(0, {0.5, 0.25, 0.0}), bad); },
                    "snap_tolerance must be in [0, 0.5)");
   }
+  Source unknown = Source::at_vertex(0);
+  unknown.kind = static_cast<Source::Kind>(7);  // not one of the three kinds (an enum class holds any int)
+  expect_invalid([&] { geodesic_polar(mesh, unknown); }, "unknown source kind");
   bad = {};
   bad.snap_tolerance = 0.499;  // just below the limit is accepted
   EXPECT_NO_THROW(geodesic_polar(mesh, Source::at_vertex(0), bad));
