@@ -2,24 +2,36 @@
 
     blender -b FILE.blend --python-exit-code 1 --python blender_scripts/stamp_decal.py -- \\
         --object NAME (--cursor | --point X Y Z | --vertex K) --size S [--rotation DEG] [--up X Y Z] \\
-        [--uv-layer NAME] [--image PNG] [--output OUT.blend] [--render OUT.png]
-    blender -b --python-exit-code 1 --python blender_scripts/stamp_decal.py -- --batch JOBS.json
+        [--uv-layer NAME] [--image PNG] [--output OUT.blend] [--render OUT.png] [--report REPORT.json]
+    blender -b [FILE.blend] --python-exit-code 1 --python blender_scripts/stamp_decal.py -- \\
+        --batch JOBS.json [--jobs N] [--shard K/N] [--report REPORT.json]
 
-A batch file holds {"jobs": [{...}, ...]}; each job takes the options above as keys
-("object", "cursor": true | "point": [x, y, z] | "vertex": k, "size", "rotation",
-"up", "uv_layer", "image", "output", "render") plus an optional "file" to open first.
-Any error exits non-zero with one line naming it. Points and up are in world space;
-the size is in world units; rotation is in degrees, counter-clockwise.
+(With PyPI's bpy module: `python blender_scripts/stamp_decal.py [--] ARGS`.)
+
+A jobs file is {"jobs": [{...}, ...]}; the keys are described in jobs.py and the
+README. Each job starts afresh from its own "file", or else from the file
+Blender was started with (its startup scene when it had none), so no job sees
+another's results. --jobs N runs the jobs in N worker processes, --shard K/N
+only those with index i % N == K. Each finished job prints `job I/N ok|failed
+SECONDS` on stderr (I its index in the jobs file, N their number), and a failed
+one also a line `stamp_decal: error: job I: ...`. Exit code 0: every job
+succeeded; 1: some job failed (the others still ran); 2: a usage error (a bad
+argument or jobs file, named in one line; no job ran). Points and up are in
+world space, the size is in world units, rotation in degrees, counter-clockwise.
 """
 
 import argparse
 import json
 import math
 import os
+import shutil
 import sys
+import tempfile
+import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import _addon_path  # noqa: E402
+import jobs as joblib  # noqa: E402
 
 _addon_path.install()
 
@@ -27,107 +39,228 @@ import bpy  # noqa: E402
 
 from dgpc_decal import core, material, stamping  # noqa: E402
 
+SCRIPT = os.path.abspath(__file__)
+OPTIONS = {"object": "--object", "point": "--point", "vertex": "--vertex", "cursor": "--cursor", "size": "--size",
+           "rotation": "--rotation", "up": "--up", "uv_layer": "--uv-layer", "image": "--image",
+           "output": "--output", "render": "--render"}
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2 (argparse's usage block is in --help)
+        usage_error(message)
+
+
+def usage_error(message):
+    print(f"stamp_decal: error: {joblib.one_line(message)}", file=sys.stderr)
+    sys.exit(2)
+
+
+def positive_int(text):
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got '{text}'")
+    return value
+
 
 def parse(argv):
-    p = argparse.ArgumentParser(prog="stamp_decal.py", description="Stamp a geodesic decal onto a mesh object.")
-    p.add_argument("--batch", help="JSON file of jobs")
+    p = Parser(prog="stamp_decal.py", description="Stamp geodesic decals onto mesh objects.")
+    p.add_argument("--batch", metavar="JOBS.json", help="JSON file of jobs")
+    p.add_argument("--jobs", type=positive_int, metavar="N", help="run the batch in N worker processes")
+    p.add_argument("--shard", metavar="K/N", help="run only the batch jobs with index i %% N == K")
+    p.add_argument("--report", metavar="REPORT.json", help="write a JSON report of every job run")
     p.add_argument("--object", help="name of the mesh object")
     where = p.add_mutually_exclusive_group()
-    where.add_argument("--cursor", action="store_true", help="at the surface point nearest the 3D cursor")
+    where.add_argument("--cursor", action="store_true", default=None, help="at the surface point nearest the 3D cursor")
     where.add_argument("--point", type=float, nargs=3, metavar=("X", "Y", "Z"), help="at the surface point nearest X Y Z")
     where.add_argument("--vertex", type=int, help="at vertex K")
     p.add_argument("--size", type=float, help="world size of the decal square")
-    p.add_argument("--rotation", type=float, default=0.0, help="degrees, counter-clockwise")
+    p.add_argument("--rotation", type=float, help="degrees, counter-clockwise")
     p.add_argument("--up", type=float, nargs=3, metavar=("X", "Y", "Z"), help="world up (default +Z, or +Y)")
-    p.add_argument("--uv-layer", default="Decal")
+    p.add_argument("--uv-layer", help="UV layer to write (default Decal)")
     p.add_argument("--image", help="PNG to show through the decal UVs")
     p.add_argument("--output", help="save the .blend here")
     p.add_argument("--render", help="render a PNG with Cycles here")
+    p.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)  # internal: a --jobs worker
+    p.add_argument("--worker-base", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
-    if args.batch is None and (args.object is None or args.size is None):
-        p.error("give --object and --size (or --batch)")
-    if args.batch is None and not (args.cursor or args.point or args.vertex is not None):
-        p.error("give one of --cursor, --point X Y Z, --vertex K")
+    single = {key: getattr(args, key) for key in OPTIONS}
+    if args.batch is None:
+        for option in ("jobs", "shard"):
+            if getattr(args, option) is not None:
+                usage_error(f"--{option} needs --batch")
+    else:
+        given = [OPTIONS[key] for key, value in single.items() if value is not None]
+        if given:
+            usage_error(f"{given[0]} cannot be combined with --batch (give it in the jobs file)")
+    try:
+        args.shard = joblib.parse_shard(args.shard) if args.shard is not None else None
+        args.job = None if args.batch else joblib.parse_job(single, 0, "", label=OPTIONS.get)
+    except joblib.UsageError as error:
+        usage_error(error)
     return args
 
 
-def job_from_args(args) -> dict:
-    job = {"object": args.object, "size": args.size, "rotation": args.rotation, "up": args.up,
-           "uv_layer": args.uv_layer, "image": args.image, "output": args.output, "render": args.render}
-    if args.cursor:
-        job["cursor"] = True
-    elif args.point:
-        job["point"] = args.point
-    else:
-        job["vertex"] = args.vertex
-    return job
-
-
-def run_job(job: dict) -> str:
-    if job.get("file"):
-        bpy.ops.wm.open_mainfile(filepath=job["file"])
-    name = job.get("object")
-    obj = bpy.data.objects.get(name) if name else None
+def stamp_decals(job: joblib.Job) -> list:
+    """Stamps the job's decals onto its object in the open file, saves and renders;
+    returns (uv_layer, faces, max_abs_sigma) per decal."""
+    obj = bpy.data.objects.get(job.object)
     if obj is None:
-        raise ValueError(f"no object named '{name}'")
+        raise ValueError(f"no object named '{job.object}'")
     if obj.type != "MESH":
-        raise ValueError(f"object '{name}' is a {obj.type}, not a mesh")
-    if "size" not in job or job["size"] is None:
-        raise ValueError("the job has no size")
+        raise ValueError(f"object '{job.object}' is a {obj.type}, not a mesh")
     if obj.mode != "OBJECT":
         bpy.context.view_layer.objects.active = obj
         bpy.ops.object.mode_set(mode="OBJECT")
-    if job.get("cursor"):
-        base, point, vertex = "CURSOR", None, None
-    elif job.get("point") is not None:
-        base, point, vertex = "POINT", tuple(job["point"]), None
-    elif job.get("vertex") is not None:
-        base, point, vertex = "VERTEX", None, int(job["vertex"])
-    else:
-        raise ValueError("the job needs cursor, point or vertex")
-    settings = core.StampSettings(size=float(job["size"]), rotation=math.radians(float(job.get("rotation") or 0.0)),
-                                  up=tuple(job["up"]) if job.get("up") else None)
-    uv_layer = job.get("uv_layer") or "Decal"
-    report = stamping.stamp_object(obj, stamping.StampRequest(settings, uv_layer=uv_layer, base=base, point=point,
-                                                              vertex=vertex))
-    for warning in report.warnings:
-        print(f"stamp_decal: warning: {warning}", file=sys.stderr)
-    if job.get("image"):
-        image = bpy.data.images.load(os.path.abspath(job["image"]), check_existing=True)
-        material.add_decal_layer(obj, image, uv_layer)
-    if job.get("output"):
-        bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(job["output"]))
-    if job.get("render"):
+    done = []
+    for k, decal in enumerate(job.decals):
+        try:
+            done.append(stamp_one(obj, decal))
+        except Exception as error:
+            if job.listed:
+                raise ValueError(f"decals[{k}]: {error_text(error)}") from error
+            raise
+    if job.output:
+        bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(job.output))
+    if job.render:
         from dgpc_decal import render
 
-        render.render_png(obj, os.path.abspath(job["render"]))
-    return (f"stamped '{uv_layer}' on {obj.name}: {report.covered_faces} faces, "
-            f"max |sigma| {report.max_abs_sigma:.3f}, source {report.source['kind']}")
+        render.render_png(obj, os.path.abspath(job.render))
+    return done
 
 
-def fail(message):
-    print(f"stamp_decal: error: {message}".replace("\n", " "), file=sys.stderr)
-    sys.exit(1)
+def stamp_one(obj, decal: joblib.Decal) -> tuple:
+    settings = core.StampSettings(size=decal.size, rotation=math.radians(decal.rotation), up=decal.up)
+    result = stamping.stamp_object(obj, stamping.StampRequest(settings, uv_layer=decal.uv_layer, base=decal.base,
+                                                              point=decal.point, vertex=decal.vertex))
+    for warning in result.warnings:
+        print(f"stamp_decal: warning: {decal.uv_layer}: {warning}", file=sys.stderr)
+    if decal.image:
+        path = os.path.abspath(decal.image)
+        if not os.path.isfile(path):
+            raise ValueError(f"image '{decal.image}' does not exist")
+        material.add_decal_layer(obj, bpy.data.images.load(path, check_existing=True), decal.uv_layer)
+    print(f"stamp_decal: stamped '{decal.uv_layer}' on {obj.name}: {result.covered_faces} faces, "
+          f"max |sigma| {result.max_abs_sigma:.3f}, source {result.source['kind']}", flush=True)
+    return decal.uv_layer, int(result.covered_faces), float(result.max_abs_sigma)
+
+
+def open_fresh(path: str):
+    if not os.path.isfile(path):
+        raise ValueError(f"file '{path}' does not exist")
+    stamping.CACHE.clear()  # meshes of the previous file are gone (their addresses may be reused)
+    bpy.ops.wm.open_mainfile(filepath=os.path.abspath(path))
+
+
+def error_text(error) -> str:
+    text = str(error) if isinstance(error, ValueError) else f"{type(error).__name__}: {error}"
+    return joblib.one_line(text)
+
+
+def execute(job: joblib.Job, base: str | None) -> dict:
+    """Runs one job and returns its report record (file as in the job). base: the
+    file a job without "file" starts from, or None to stamp the open file as it is."""
+    start = time.perf_counter()
+    try:
+        start_file = job.file or base
+        if start_file:
+            open_fresh(start_file)
+        decals = stamp_decals(job)
+        return joblib.record(job, job.file, "ok", None, time.perf_counter() - start, decals)
+    except Exception as error:  # noqa: BLE001 - any error fails this job only
+        text = error_text(error)
+        print(f"stamp_decal: error: {f'job {job.index}: ' if base is not None else ''}{text}", file=sys.stderr)
+        return joblib.record(job, job.file, "failed", text, time.perf_counter() - start)
+
+
+def worker(jobs: list, base: str):
+    """A --jobs worker: job indices on stdin, one record line each on stdout."""
+    for line in sys.stdin:
+        line = line.strip()
+        if line:
+            rec = execute(jobs[int(line)], base)
+            print(joblib.RESULT_PREFIX + json.dumps(rec), flush=True)
+
+
+def snapshot_start() -> tuple:
+    """The file jobs without "file" start from: the one Blender was started with, or
+    (none, or the bpy module's unsaved scene) a copy of the scene as it is now."""
+    if bpy.data.filepath:
+        return bpy.data.filepath, None
+    folder = tempfile.mkdtemp(prefix="dgpc_batch_")
+
+    path = os.path.join(folder, "start.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path, copy=True, check_existing=False)
+    return path, folder
+
+
+def run_batch(args, jobs: list) -> list:
+    selected = joblib.shard_indices(len(jobs), args.shard)
+    start_name = bpy.data.filepath or None
+    try:
+        joblib.check_written_paths(jobs, args.batch, start_name)
+    except joblib.UsageError as error:
+        usage_error(error)
+    base, folder = snapshot_start() if selected else (None, None)
+    records = []
+
+    def finished(rec):
+        rec["file"] = rec["file"] or start_name
+        records.append(rec)
+        print(joblib.progress_line(rec["index"], len(jobs), rec["status"], rec["seconds"]), file=sys.stderr,
+              flush=True)
+
+    def crashed(index, message, seconds):
+        print(f"stamp_decal: error: job {index}: {message}", file=sys.stderr)
+        return joblib.record(jobs[index], jobs[index].file, "failed", message, seconds)
+
+    try:
+        if args.jobs is None:
+            for i in selected:
+                finished(execute(jobs[i], base))
+        else:
+            command = joblib.worker_command(bpy.app.binary_path, sys.executable, SCRIPT,
+                                            ["--batch", args.batch, "--worker", "--worker-base", base], sys.argv)
+            joblib.run_pool(selected, args.jobs, command, finished, on_output=print, make_failure=crashed)
+    finally:
+        if folder:
+            shutil.rmtree(folder, ignore_errors=True)
+    return records
 
 
 def main(argv):
     args = parse(argv)
-    try:
-        if args.batch:
-            with open(args.batch) as f:
-                jobs = json.load(f)["jobs"]
-            if not isinstance(jobs, list) or not all(isinstance(j, dict) for j in jobs):
-                raise ValueError("'jobs' must be a list of objects")
-        else:
-            jobs = [job_from_args(args)]
-    except (OSError, ValueError, KeyError, TypeError) as error:
-        fail(f"{args.batch}: {error}")
-    for k, job in enumerate(jobs):
+    if args.batch is not None:
         try:
-            print("stamp_decal:", run_job(job))
-        except Exception as error:  # noqa: BLE001 - any error: one line and a non-zero exit
-            fail(f"{'job %d: ' % k if args.batch else ''}{type(error).__name__ + ': ' if not isinstance(error, ValueError) else ''}{error}")
+            jobs = joblib.load_jobs(args.batch)
+        except joblib.UsageError as error:
+            usage_error(error)
+        if args.worker:
+            worker(jobs, args.worker_base)
+            return
+        records = run_batch(args, jobs)
+    else:
+        records = [execute(args.job, None)]
+        records[0]["file"] = bpy.data.filepath or None
+    if args.report:
+        try:
+            joblib.write_report(args.report, records)
+        except OSError as error:
+            print(f"stamp_decal: error: --report {args.report}: {error.strerror or error}", file=sys.stderr)
+            sys.exit(1)
+    if any(r["status"] != "ok" for r in records):
+        sys.exit(1)
+
+
+def script_args(argv):
+    """The arguments after `--`; without one, those after the script when it runs in
+    a plain Python with the bpy module (Blender's own come before the script)."""
+    if "--" in argv:
+        return argv[argv.index("--") + 1:]
+    return [] if joblib.is_blender(bpy.app.binary_path) else argv[1:]
 
 
 if __name__ == "__main__":
-    main(_addon_path.script_args(sys.argv))
+    main(script_args(sys.argv))

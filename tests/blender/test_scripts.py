@@ -1,13 +1,16 @@
-"""blender_scripts/stamp_decal.py: single jobs, batch files and error exits."""
+"""blender_scripts/stamp_decal.py: single jobs, batch files (workers, shards, reports) and exit codes."""
 
 import json
+import math
 import os
 import sys
 
 import bpy  # first: the bpy module puts its modules on sys.path
+import addon_utils  # noqa: E402
+import numpy as np
 import pytest
 
-from conftest import corner_uvs, grid_object
+from conftest import corner_positions, corner_uvs, grid_object
 
 SCRIPTS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "blender_scripts")
 sys.path.insert(0, SCRIPTS)
@@ -26,61 +29,261 @@ def test_job_with_image_and_output(scene, tmp_path):
     grid_object(n=4, h=0.5)
     image = write_png(str(tmp_path / "decal.png"))
     out = str(tmp_path / "out.blend")
-    message = stamp_decal.run_job({"object": "Grid", "point": [1.0, 1.0, 0.2], "size": 1.0, "rotation": 30,
-                                   "uv_layer": "Logo", "image": image, "output": out})
-    assert "stamped 'Logo' on Grid" in message
+    stamp_decal.main(["--object", "Grid", "--point", "1", "1", "0.2", "--size", "1", "--rotation", "30",
+                      "--uv-layer", "Logo", "--image", image, "--output", out])
     assert os.path.exists(out)
     mat = bpy.data.objects["Grid"].material_slots[0].material
     tex = mat.node_tree.nodes["DGPC Logo Image"]
     assert tex.extension == "CLIP" and os.path.samefile(bpy.path.abspath(tex.image.filepath), image)
     assert mat.node_tree.nodes["DGPC Logo UV"].uv_map == "Logo"
     # Re-stamping the same layer reuses its nodes.
-    stamp_decal.run_job({"object": "Grid", "vertex": 12, "size": 1.0, "uv_layer": "Logo", "image": image})
+    stamp_decal.main(["--object", "Grid", "--vertex", "12", "--size", "1", "--uv-layer", "Logo", "--image", image])
     assert sum(n.name.startswith("DGPC Logo") for n in mat.node_tree.nodes) == 4
 
 
-def test_batch_stamps_many_objects(scene, tmp_path):
-    grid_object(n=4, h=0.5, name="A")
-    grid_object(n=4, h=0.5, name="B")
-    jobs = {"jobs": [{"object": "A", "vertex": 12, "size": 1.0},
-                     {"object": "B", "point": [0.5, 0.5, 0.0], "size": 0.5, "uv_layer": "Small"}]}
+# --- batch mode ------------------------------------------------------------
+#
+# The start scene holds "Grid", a 2 x 2 quad grid in z = 0 (h = 0.5, vertex 12 at
+# its centre); tri.blend holds "Tri", the same grid triangulated and moved by
+# TRI_OFFSET. On a plane geodesics are straight, so every decal's UVs are
+# 0.5 + R(-rotation) (xy - p) / size, with p the base point (world space) and
+# up +Y (the default where the normal is +Z).
+
+TRI_OFFSET = (3.0, -1.0, 0.0)
+
+
+def rotate(xy, degrees):
+    a = math.radians(degrees)
+    return xy @ np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])  # R(-a) on row vectors
+
+
+def assert_planar_decal(obj, layer, p, size, rotation=0.0):
+    """The layer holds the analytic planar decal; every face inside its square is covered."""
+    mesh = obj.data
+    uv = corner_uvs(mesh, layer)
+    xyz, _ = corner_positions(mesh)
+    xy = xyz[:, :2].astype(np.float64) + np.array(obj.matrix_world.translation)[:2]
+    local = rotate(xy - np.asarray(p[:2]), rotation) / size
+    covered = uv[:, 0] != -1.0
+    np.testing.assert_allclose(uv[covered], 0.5 + local[covered], atol=1e-6)
+    starts = [poly.loop_start for poly in mesh.polygons]
+    inside = np.maximum.reduceat(np.abs(local).max(axis=1), starts) <= 0.5
+    assert inside.sum() >= 2, "the check must not be vacuous"
+    assert np.minimum.reduceat(covered, starts)[inside].all()
+    # The faces whose analytic UV box meets the unit square: those the add-on counts.
+    meets = (np.minimum.reduceat(local, starts) <= 0.5).all(axis=1) & (np.maximum.reduceat(local, starts) >= -0.5).all(axis=1)
+    return int(meets.sum())
+
+
+def start_scene():
+    """An unsaved scene holding Grid (a batch run leaves its last job's file open)."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    addon_utils.enable("dgpc_decal", default_set=False)
+    grid_object(n=4, h=0.5)
+
+
+def make_batch(tmp_path):
+    """tri.blend (Tri), and a jobs file with bad jobs among good ones."""
+    grid_object(n=4, h=0.5, quads=False, name="Tri").location = TRI_OFFSET
+    bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "tri.blend"), copy=True)
+    jobs = [
+        {"object": "Grid", "point": [1.0, 1.0, 0.3], "size": 1.5, "rotation": 30, "output": "out0.blend"},
+        {"object": "Nope", "vertex": 0, "size": 1.0},
+        {"file": "tri.blend", "object": "Tri", "output": "out2.blend",
+         "decals": [{"point": [4.2, -0.2, 0.0], "size": 0.8}, {"vertex": 12, "size": 1.2, "rotation": -45}]},
+        {"object": "Grid", "vertex": 999, "size": 1.0, "output": "out3.blend"},
+        {"object": "Grid", "vertex": 6, "size": 1.0, "uv_layer": "Second", "output": "out4.blend"},
+        {"file": "tri.blend", "object": "Tri", "output": "out5.blend",
+         "decals": [{"vertex": 12, "size": 1.0}, {"vertex": 999, "size": 1.0}]},
+    ]
     path = tmp_path / "jobs.json"
-    path.write_text(json.dumps(jobs))
-    stamp_decal.main(["--batch", str(path)])
-    assert "Decal" in bpy.data.objects["A"].data.uv_layers
-    uv = corner_uvs(bpy.data.objects["B"].data, "Small")
-    assert (uv[:, 0] != -1.0).any()
+    path.write_text(json.dumps({"jobs": jobs}))
+    return str(path)
+
+
+# The base point and layer of each good job's decals: (layer, p, size, rotation).
+EXPECTED = {
+    0: ("Grid", [("Decal", (1.0, 1.0), 1.5, 30)]),
+    2: ("Tri", [("Decal", (4.2, -0.2), 0.8, 0), ("Decal_2", (4.0, 0.0), 1.2, -45)]),
+    4: ("Grid", [("Second", (0.5, 0.5), 1.0, 0)]),
+}
+ERRORS = {1: "no object named 'Nope'", 3: "vertex 999 is out of range for 25 vertices",
+          5: "decals[1]: vertex 999 is out of range for 25 vertices"}
+
+
+def run_batch(tmp_path, folder, *args):
+    """stamp_decal.main on the jobs file, started from start_scene(), in
+    tmp_path/folder (the outputs are relative); returns its exit code and report."""
+    start_scene()
+    work = tmp_path / folder
+    work.mkdir()
+    for name in ("tri.blend", "jobs.json"):
+        os.symlink(tmp_path / name, work / name)
+    cwd = os.getcwd()
+    os.chdir(work)
+    try:
+        code = exit_code(["--batch", "jobs.json", "--report", "report.json", *args])
+    finally:
+        os.chdir(cwd)
+    return code, json.loads((work / "report.json").read_text())
+
+
+def exit_code(args):
+    try:
+        stamp_decal.main(args)
+    except SystemExit as exit_info:
+        return exit_info.code
+    return 0
+
+
+def without_seconds(report):
+    return [{k: v for k, v in r.items() if k != "seconds"} for r in report["jobs"]]
+
+
+def output_uvs(path):
+    bpy.ops.wm.open_mainfile(filepath=str(path))
+    return {(o.name, l.name): corner_uvs(o.data, l.name) for o in bpy.data.objects for l in o.data.uv_layers}
+
+
+def test_batch_report_and_outputs_are_the_same_in_workers(scene, tmp_path, capsys):
+    make_batch(tmp_path)
+    runs = {}
+    for folder, args in (("inline", ()), ("one", ("--jobs", "1")), ("two", ("--jobs", "2"))):
+        code, report = run_batch(tmp_path, folder, *args)
+        err = capsys.readouterr().err.splitlines()
+        assert code == 1 and report["failed"] == 3
+        progress = [line.split() for line in err if line.startswith("job ")]
+        assert sorted(int(p[1].split("/")[0]) for p in progress) == list(range(6))
+        for p in progress:
+            index, total = map(int, p[1].split("/"))
+            assert total == 6 and p[2] == ("failed" if index in ERRORS else "ok") and float(p[3]) >= 0
+            assert len(p) == 4 and p[3] == f"{float(p[3]):.3f}"
+        assert [r["index"] for r in report["jobs"]] == list(range(6))
+        runs[folder] = report
+    assert without_seconds(runs["one"]) == without_seconds(runs["inline"])
+    assert without_seconds(runs["two"]) == without_seconds(runs["inline"])
+
+    report = runs["inline"]["jobs"]
+    for r in report:
+        assert r["file"] == ("tri.blend" if r["index"] in (2, 5) else None)  # the start scene was never saved
+        assert r["object"] == ("Tri" if r["index"] in (2, 5) else "Grid" if r["index"] != 1 else "Nope")
+        assert r["status"] == ("failed" if r["index"] in ERRORS else "ok")
+        assert r["error"] == ERRORS.get(r["index"])
+        assert r["seconds"] >= 0
+    for folder in ("inline", "one", "two"):
+        assert sorted(os.listdir(tmp_path / folder)) == sorted(
+            ["jobs.json", "tri.blend", "report.json", "out0.blend", "out2.blend", "out4.blend"])
+    outputs = {i: output_uvs(tmp_path / "inline" / f"out{i}.blend") for i in EXPECTED}
+    for folder in ("one", "two"):
+        for i, uvs in outputs.items():
+            other = output_uvs(tmp_path / folder / f"out{i}.blend")
+            assert other.keys() == uvs.keys()
+            for key in uvs:
+                np.testing.assert_array_equal(other[key], uvs[key])
+
+    # Each job's decals are the analytic ones, and only its own: jobs without a
+    # file start afresh from the start scene (job 4 does not see job 0's "Decal").
+    for i, (name, decals) in EXPECTED.items():
+        bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "inline" / f"out{i}.blend"))
+        obj = bpy.data.objects[name]
+        assert sorted(l.name for l in obj.data.uv_layers) == sorted(d[0] for d in decals)
+        record = report[i]
+        faces = [assert_planar_decal(obj, *decal) for decal in decals]
+        assert [d["uv_layer"] for d in record["decals"]] == [d[0] for d in decals]
+        assert [d["faces"] for d in record["decals"]] == faces and record["faces"] == sum(faces)
+        assert record["max_abs_sigma"] < 1e-6
+
+
+def test_shards_together_run_every_job_once(scene, tmp_path, capsys):
+    make_batch(tmp_path)
+    code, whole = run_batch(tmp_path, "whole")
+    capsys.readouterr()
+    for n in (2, 4):
+        seen = []
+        for k in range(n):
+            code, report = run_batch(tmp_path, f"shard{k}of{n}", "--shard", f"{k}/{n}")
+            indices = [r["index"] for r in report["jobs"]]
+            assert all(i % n == k for i in indices)
+            assert code == (1 if any(i in ERRORS for i in indices) else 0)
+            assert report["failed"] == sum(i in ERRORS for i in indices)
+            seen += indices
+            for r in report["jobs"]:
+                expected = dict(whole["jobs"][r["index"]], seconds=r["seconds"])
+                assert r == expected
+        assert sorted(seen) == list(range(6))
+        progress = [line for line in capsys.readouterr().err.splitlines() if line.startswith("job ")]
+        assert sorted(int(line.split()[1].split("/")[0]) for line in progress) == list(range(6))
+
+
+def test_batch_exit_code_0_when_every_job_succeeds(scene, tmp_path, capsys):
+    grid_object(n=4, h=0.5)
+    path = tmp_path / "jobs.json"
+    path.write_text(json.dumps({"jobs": [{"object": "Grid", "vertex": 12, "size": 1.0},
+                                         {"object": "Grid", "vertex": 0, "size": 0.5, "uv_layer": "Small"}]}))
+    stamp_decal.main(["--batch", str(path)])  # returns: exit code 0
+    assert capsys.readouterr().err.count(" ok ") == 2
+    # The last job ran on the start scene opened afresh: it has its own layer only.
+    assert [l.name for l in bpy.data.objects["Grid"].data.uv_layers] == ["Small"]
+    uv = corner_uvs(bpy.data.objects["Grid"].data, "Small")
+    xyz, _ = corner_positions(bpy.data.objects["Grid"].data)
+    covered = uv[:, 0] != -1.0
+    assert covered.sum() >= 4
+    np.testing.assert_allclose(uv[covered], 0.5 + xyz[covered, :2] / 0.5, atol=1e-6)
+
+
+def test_batch_usage_errors_name_the_job_and_key(scene, tmp_path, capsys):
+    grid_object(n=2)
+    path = tmp_path / "jobs.json"
+    cases = [
+        ({"jobs": [{"object": "Grid", "vertex": 0, "size": 1}, {"object": "Grid", "vertex": 0, "sise": 1}]},
+         "job 1: unknown key 'sise'"),
+        ({"jobs": [{"object": "Grid", "decals": [{"vertex": 0, "size": "big"}]}]},
+         "job 0: decals[0]: 'size' must be a positive number, got \"big\""),
+        ({"jobs": [1, 2]}, "job 0: must be an object, got 1"),
+        ({"jobs": [{"object": "Grid", "vertex": 0, "size": 1, "output": "a.blend"},
+                   {"object": "Grid", "vertex": 1, "size": 1, "output": "a.blend"}]},
+         "job 1: 'output' \"a.blend\" is also the 'output' of job 0"),
+    ]
+    for data, message in cases:
+        path.write_text(json.dumps(data))
+        with pytest.raises(SystemExit) as exit_info:
+            stamp_decal.main(["--batch", str(path), "--report", str(tmp_path / "r.json")])
+        assert exit_info.value.code == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith(f"stamp_decal: error: {path}: {message}"), err
+        assert not (tmp_path / "r.json").exists()  # no job ran
+    for args, message in [
+        (["--batch", str(tmp_path / "missing.json")], "missing.json: No such file or directory"),
+        (["--batch", str(path), "--shard", "2/2"], "--shard must be K/N with integers 0 <= K < N, got '2/2'"),
+        (["--batch", str(path), "--jobs", "0"], "argument --jobs: must be a whole number >= 1, got '0'"),
+        (["--batch", str(path), "--object", "Grid"], "--object cannot be combined with --batch"),
+        (["--object", "Grid", "--vertex", "0", "--size", "1", "--jobs", "2"], "--jobs needs --batch"),
+        (["--object", "Grid", "--size", "1"], "give one of --point, --vertex, --cursor"),
+        (["--vertex", "0", "--size", "1"], "--object is missing"),
+        (["--object", "Grid", "--cursor", "--size", "-1"], "--size must be a positive number, got -1.0"),
+        (["--object", "Grid", "--cursor", "--size", "1", "--frobnicate"], "unrecognized arguments: --frobnicate"),
+    ]:
+        with pytest.raises(SystemExit) as exit_info:
+            stamp_decal.main(args)
+        assert exit_info.value.code == 2, args
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith("stamp_decal: error:") and message in err[0], (args, err)
 
 
 @pytest.mark.parametrize("args, message", [
     (["--object", "Nope", "--vertex", "0", "--size", "1"], "no object named 'Nope'"),
     (["--object", "Grid", "--vertex", "999", "--size", "1"], "vertex 999 is out of range"),
-    (["--object", "Grid", "--cursor", "--size", "-1"], "decal size must be a positive number"),
 ])
-def test_errors_exit_non_zero_with_one_line(scene, capsys, args, message):
+def test_errors_exit_non_zero_with_one_line(scene, capsys, args, message, tmp_path):
     grid_object(n=2)
+    report = tmp_path / "r.json"
     with pytest.raises(SystemExit) as exit_info:
-        stamp_decal.main(args)
+        stamp_decal.main([*args, "--report", str(report)])
     assert exit_info.value.code == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("stamp_decal: error:") and message in err[0]
-
-
-def test_bad_batch_files_fail_in_one_line(scene, tmp_path, capsys):
-    bad = tmp_path / "bad.json"
-    bad.write_text('{"jobs": [1, 2]}')
-    for path in (str(tmp_path / "missing.json"), str(bad)):
-        with pytest.raises(SystemExit) as exit_info:
-            stamp_decal.main(["--batch", path])
-        assert exit_info.value.code == 1
-        err = capsys.readouterr().err.strip().splitlines()
-        assert len(err) == 1 and err[0].startswith("stamp_decal: error:")
-
-
-def test_usage_errors(scene):
-    with pytest.raises(SystemExit) as exit_info:
-        stamp_decal.main(["--object", "Grid", "--size", "1"])
-    assert exit_info.value.code == 2
+    (record,) = json.loads(report.read_text())["jobs"]
+    assert record["status"] == "failed" and message in record["error"] and record["file"] is None
 
 
 @pytest.mark.skipif(not os.path.basename(bpy.app.binary_path or "").startswith("blender"),
