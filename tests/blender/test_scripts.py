@@ -307,3 +307,42 @@ def test_the_command_line_as_pipelines_run_it(scene, tmp_path):
     assert bad.returncode == 1
     errors = [l for l in bad.stderr.splitlines() if l.startswith("stamp_decal:")]
     assert errors == ["stamp_decal: error: no object named 'Nope'"]
+
+
+def test_a_batch_from_the_command_line(scene, tmp_path):
+    """The batch as a farm runs it: Blender (or the bpy module's Python) started on a
+    saved file, a shard, a worker, a report and the exit codes."""
+    import subprocess
+
+    grid_object(n=4, h=0.5)
+    scene_file = str(tmp_path / "scene.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=scene_file)
+    jobs = [{"object": "Grid", "vertex": 12, "size": 1.0, "output": "o0.blend"},
+            {"object": "Grid", "vertex": 12, "size": 1.0, "output": "skipped.blend"},  # shard 1/2
+            {"object": "Nope", "vertex": 0, "size": 1.0}]
+    (tmp_path / "jobs.json").write_text(json.dumps({"jobs": jobs}))
+    script = os.path.join(SCRIPTS, "stamp_decal.py")
+    if os.path.basename(bpy.app.binary_path or "").startswith("blender"):
+        command = [bpy.app.binary_path, "-b", scene_file, "--factory-startup", "--python-exit-code", "1",
+                   "--python", script, "--"]
+    else:  # the bpy module: no start file (jobs without one start from its startup scene), no "--" needed
+        command = [sys.executable, script]
+        jobs[0]["file"] = "scene.blend"
+        (tmp_path / "jobs.json").write_text(json.dumps({"jobs": jobs}))
+    run = lambda *args: subprocess.run([*command, *args], capture_output=True, text=True, cwd=tmp_path,  # noqa: E731
+                                       timeout=300)
+    done = run("--batch", "jobs.json", "--shard", "0/2", "--jobs", "1", "--report", "report.json")
+    assert done.returncode == 1, done.stderr
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert [(r["index"], r["status"], r["error"]) for r in report["jobs"]] == [
+        (0, "ok", None), (2, "failed", "no object named 'Nope'")]
+    assert report["failed"] == 1
+    if jobs[0].get("file") is None:
+        assert [r["file"] for r in report["jobs"]] == [scene_file, scene_file]
+    progress = [line.split()[:3] for line in done.stderr.splitlines() if line.startswith("job ")]
+    assert sorted(progress) == [["job", "0/3", "ok"], ["job", "2/3", "failed"]]
+    assert os.path.exists(tmp_path / "o0.blend") and not os.path.exists(tmp_path / "skipped.blend")
+    usage = run("--batch", "jobs.json", "--shard", "2/2")
+    assert usage.returncode == 2
+    assert [l for l in usage.stderr.splitlines() if l.startswith("stamp_decal:")] == [
+        "stamp_decal: error: --shard must be K/N with integers 0 <= K < N, got '2/2'"]
