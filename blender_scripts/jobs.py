@@ -294,9 +294,9 @@ def worker_command(binary_path, executable, script, script_args, blender_argv=()
 def run_pool(indices, workers: int, command, on_record, on_output=None, make_failure=None):
     """Runs the jobs `indices` in `workers` processes started with `command` (a list).
 
-    A worker reads job indices from stdin, one a line, and answers each with one
-    stdout line RESULT_PREFIX + its JSON record; its other stdout lines go to
-    on_output(line). Calls on_record(record) once per job as it finishes (from
+    A worker reads job indices from stdin, one a line, and answers each with
+    RESULT_PREFIX + its JSON record + a newline on stdout (written at once);
+    its other stdout lines go to on_output(line). Calls on_record(record) once per job as it finishes (from
     one thread at a time). A worker that exits during a job fails that job
     (make_failure(index, message, seconds) gives its record) and is replaced."""
     todo = queue.Queue()
@@ -330,8 +330,13 @@ def run_pool(indices, workers: int, command, on_record, on_output=None, make_fai
                     proc.stdin.write(f"{index}\n")
                     proc.stdin.flush()
                     for line in proc.stdout:
-                        if line.startswith(RESULT_PREFIX):
-                            result = json.loads(line[len(RESULT_PREFIX):])
+                        # Anywhere in the line: Blender's C output is block-buffered
+                        # into the same pipe, so a piece of it may come first.
+                        at = line.find(RESULT_PREFIX)
+                        if at >= 0:
+                            if at > 0:
+                                output(line[:at])
+                            result = json.loads(line[at + len(RESULT_PREFIX):])
                             break
                         output(line.rstrip("\n"))
                 except OSError as error:  # no such executable, or a broken pipe

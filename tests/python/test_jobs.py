@@ -3,6 +3,7 @@
 import json
 import os
 import sys
+import threading
 
 import pytest
 
@@ -193,6 +194,7 @@ for line in sys.stdin:
     if i == 3:
         os._exit(5)                       # a crash in the middle of job 3
     print("chatter", i, flush=True)
+    sys.stdout.write(f"part of {i}: ")   # like Blender's block-buffered C output, cut mid-line
     print("dgpc-result: " + json.dumps({"index": i, "status": "ok", "pid": os.getpid()}), flush=True)
 """
 
@@ -206,12 +208,17 @@ def test_pool_runs_each_job_once_and_survives_a_crash(tmp_path, workers):
     def failure(index, message, seconds):
         return {"index": index, "status": "failed", "error": message}
 
-    jobs.run_pool([0, 2, 3, 5, 6, 8], workers, [sys.executable, str(script)], got.append, out.append, failure)
+    run = threading.Thread(target=jobs.run_pool, daemon=True,
+                           args=([0, 2, 3, 5, 6, 8], workers, [sys.executable, str(script)], got.append, out.append,
+                                 failure))
+    run.start()
+    run.join(60)
+    assert not run.is_alive(), "the pool waits for a result it missed"
     assert sorted(r["index"] for r in got) == [0, 2, 3, 5, 6, 8]
     crashed = [r for r in got if r["status"] == "failed"]
     assert [r["index"] for r in crashed] == [3]
     assert crashed[0]["error"] == "the worker process exited during the job (exit code 5)"
-    assert sorted(out) == sorted(f"chatter {i}" for i in (0, 2, 5, 6, 8))
+    assert sorted(out) == sorted([f"chatter {i}" for i in (0, 2, 5, 6, 8)] + [f"part of {i}: " for i in (0, 2, 5, 6, 8)])
     assert len({r["pid"] for r in got if r["status"] == "ok"}) <= workers + 1  # one replacement at most
 
 
