@@ -217,18 +217,21 @@ def test_shards_together_run_every_job_once(scene, tmp_path, capsys):
 
 def test_batch_exit_code_0_when_every_job_succeeds(scene, tmp_path, capsys):
     grid_object(n=4, h=0.5)
+    scene.cursor.location = (1.25, 0.75, 0.4)  # above the plane: the nearest surface point is (1.25, 0.75, 0)
     path = tmp_path / "jobs.json"
-    path.write_text(json.dumps({"jobs": [{"object": "Grid", "vertex": 12, "size": 1.0},
-                                         {"object": "Grid", "vertex": 0, "size": 0.5, "uv_layer": "Small"}]}))
-    stamp_decal.main(["--batch", str(path)])  # returns: exit code 0
+    first = str(tmp_path / "first.blend")
+    path.write_text(json.dumps({"jobs": [{"object": "Grid", "vertex": 12, "size": 1.0, "output": first},
+                                         {"object": "Grid", "cursor": True, "size": 1.5, "uv_layer": "Small"}]}))
+    assert exit_code(["--batch", str(path)]) == 0
     assert capsys.readouterr().err.count(" ok ") == 2
     # The last job ran on the start scene opened afresh: it has its own layer only.
-    assert [l.name for l in bpy.data.objects["Grid"].data.uv_layers] == ["Small"]
-    uv = corner_uvs(bpy.data.objects["Grid"].data, "Small")
-    xyz, _ = corner_positions(bpy.data.objects["Grid"].data)
-    covered = uv[:, 0] != -1.0
-    assert covered.sum() >= 4
-    np.testing.assert_allclose(uv[covered], 0.5 + xyz[covered, :2] / 0.5, atol=1e-6)
+    grid = bpy.data.objects["Grid"]
+    assert [l.name for l in grid.data.uv_layers] == ["Small"]
+    assert_planar_decal(grid, "Small", (1.25, 0.75), 1.5)
+    bpy.ops.wm.open_mainfile(filepath=first)
+    grid = bpy.data.objects["Grid"]
+    assert [l.name for l in grid.data.uv_layers] == ["Decal"]
+    assert_planar_decal(grid, "Decal", (1.0, 1.0), 1.0)
 
 
 def test_batch_usage_errors_name_the_job_and_key(scene, tmp_path, capsys):
