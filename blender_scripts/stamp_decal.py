@@ -95,6 +95,8 @@ def parse(argv):
         given = [OPTIONS[key] for key, value in single.items() if value is not None]
         if given:
             usage_error(f"{given[0]} cannot be combined with --batch (give it in the jobs file)")
+    if args.report and not os.path.isdir(os.path.dirname(os.path.abspath(args.report))):
+        usage_error(f"--report {args.report}: its folder does not exist")
     try:
         args.shard = joblib.parse_shard(args.shard) if args.shard is not None else None
         args.job = None if args.batch else joblib.parse_job(single, 0, "", label=OPTIONS.get)
@@ -190,7 +192,6 @@ def snapshot_start() -> tuple:
     if bpy.data.filepath:
         return bpy.data.filepath, None
     folder = tempfile.mkdtemp(prefix="dgpc_batch_")
-
     path = os.path.join(folder, "start.blend")
     bpy.ops.wm.save_as_mainfile(filepath=path, copy=True, check_existing=False)
     return path, folder

@@ -259,6 +259,7 @@ def test_batch_usage_errors_name_the_job_and_key(scene, tmp_path, capsys):
         (["--batch", str(tmp_path / "missing.json")], "missing.json: No such file or directory"),
         (["--batch", str(path), "--shard", "2/2"], "--shard must be K/N with integers 0 <= K < N, got '2/2'"),
         (["--batch", str(path), "--jobs", "0"], "argument --jobs: must be a whole number >= 1, got '0'"),
+        (["--batch", str(path), "--report", str(tmp_path / "no" / "r.json")], "r.json: its folder does not exist"),
         (["--batch", str(path), "--object", "Grid"], "--object cannot be combined with --batch"),
         (["--object", "Grid", "--vertex", "0", "--size", "1", "--jobs", "2"], "--jobs needs --batch"),
         (["--object", "Grid", "--size", "1"], "give one of --point, --vertex, --cursor"),
