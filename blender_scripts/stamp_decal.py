@@ -74,7 +74,8 @@ def parse(argv):
     p.add_argument("--object", help="name of the mesh object")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--cursor", action="store_true", default=None, help="at the surface point nearest the 3D cursor")
-    where.add_argument("--point", type=float, nargs=3, metavar=("X", "Y", "Z"), help="at the surface point nearest X Y Z")
+    where.add_argument("--point", type=float, nargs=3, metavar=("X", "Y", "Z"),
+                       help="at the surface point nearest X Y Z")
     where.add_argument("--vertex", type=int, help="at vertex K")
     p.add_argument("--size", type=float, help="world size of the decal square")
     p.add_argument("--rotation", type=float, help="degrees, counter-clockwise")

@@ -71,7 +71,8 @@ def assert_planar_decal(obj, layer, p, size, rotation=0.0):
     assert inside.sum() >= 2, "the check must not be vacuous"
     assert np.minimum.reduceat(covered, starts)[inside].all()
     # The faces whose analytic UV box meets the unit square: those the add-on counts.
-    meets = (np.minimum.reduceat(local, starts) <= 0.5).all(axis=1) & (np.maximum.reduceat(local, starts) >= -0.5).all(axis=1)
+    meets = ((np.minimum.reduceat(local, starts) <= 0.5).all(axis=1)
+             & (np.maximum.reduceat(local, starts) >= -0.5).all(axis=1))
     return int(meets.sum())
 
 

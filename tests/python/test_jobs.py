@@ -120,7 +120,8 @@ def test_no_two_jobs_write_one_file():
     with pytest.raises(jobs.UsageError, match="job 0: 'output' \"a.blend\" is also the 'file' of job 1"):
         parse({"object": "A", "vertex": 0, "size": 1, "file": "a.blend", "output": "a.blend"},
               {"object": "A", "vertex": 0, "size": 1, "file": "a.blend"})
-    started = parse({"object": "A", "vertex": 0, "size": 1}, {"object": "A", "vertex": 0, "size": 1, "output": "s.blend"})
+    started = parse({"object": "A", "vertex": 0, "size": 1},
+                    {"object": "A", "vertex": 0, "size": 1, "output": "s.blend"})
     with pytest.raises(jobs.UsageError, match="is also the file Blender was started with, which job 0 starts from"):
         jobs.check_written_paths(started, "j.json", start_file="s.blend")
 
@@ -218,7 +219,8 @@ def test_pool_runs_each_job_once_and_survives_a_crash(tmp_path, workers):
     crashed = [r for r in got if r["status"] == "failed"]
     assert [r["index"] for r in crashed] == [3]
     assert crashed[0]["error"] == "the worker process exited during the job (exit code 5)"
-    assert sorted(out) == sorted([f"chatter {i}" for i in (0, 2, 5, 6, 8)] + [f"part of {i}: " for i in (0, 2, 5, 6, 8)])
+    done = (0, 2, 5, 6, 8)
+    assert sorted(out) == sorted([f"chatter {i}" for i in done] + [f"part of {i}: " for i in done])
     assert len({r["pid"] for r in got if r["status"] == "ok"}) <= workers + 1  # one replacement at most
 
 
