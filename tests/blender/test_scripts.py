@@ -87,11 +87,13 @@ def make_batch(tmp_path):
     """tri.blend (Tri), and a jobs file with bad jobs among good ones."""
     grid_object(n=4, h=0.5, quads=False, name="Tri").location = TRI_OFFSET
     bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "tri.blend"), copy=True)
+    write_png(str(tmp_path / "decal.png"))
     jobs = [
         {"object": "Grid", "point": [1.0, 1.0, 0.3], "size": 1.5, "rotation": 30, "output": "out0.blend"},
         {"object": "Nope", "vertex": 0, "size": 1.0},
         {"file": "tri.blend", "object": "Tri", "output": "out2.blend",
-         "decals": [{"point": [4.2, -0.2, 0.0], "size": 0.8}, {"vertex": 12, "size": 1.2, "rotation": -45}]},
+         "decals": [{"point": [4.2, -0.2, 0.0], "size": 0.8, "image": "decal.png"},
+                    {"vertex": 12, "size": 1.2, "rotation": -45, "image": "decal.png"}]},
         {"object": "Grid", "vertex": 999, "size": 1.0, "output": "out3.blend"},
         {"object": "Grid", "vertex": 6, "size": 1.0, "uv_layer": "Second", "output": "out4.blend"},
         {"file": "tri.blend", "object": "Tri", "output": "out5.blend",
@@ -118,7 +120,7 @@ def run_batch(tmp_path, folder, *args):
     start_scene()
     work = tmp_path / folder
     work.mkdir()
-    for name in ("tri.blend", "jobs.json"):
+    for name in ("tri.blend", "jobs.json", "decal.png"):
         os.symlink(tmp_path / name, work / name)
     cwd = os.getcwd()
     os.chdir(work)
@@ -173,7 +175,7 @@ def test_batch_report_and_outputs_are_the_same_in_workers(scene, tmp_path, capsy
         assert r["seconds"] >= 0
     for folder in ("inline", "one", "two"):
         assert sorted(os.listdir(tmp_path / folder)) == sorted(
-            ["jobs.json", "tri.blend", "report.json", "out0.blend", "out2.blend", "out4.blend"])
+            ["jobs.json", "tri.blend", "decal.png", "report.json", "out0.blend", "out2.blend", "out4.blend"])
     outputs = {i: output_uvs(tmp_path / "inline" / f"out{i}.blend") for i in EXPECTED}
     for folder in ("one", "two"):
         for i, uvs in outputs.items():
@@ -193,6 +195,11 @@ def test_batch_report_and_outputs_are_the_same_in_workers(scene, tmp_path, capsy
         assert [d["uv_layer"] for d in record["decals"]] == [d[0] for d in decals]
         assert [d["faces"] for d in record["decals"]] == faces and record["faces"] == sum(faces)
         assert record["max_abs_sigma"] < 1e-6
+    # Job 2's decals each show the image through their own layer.
+    bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "two" / "out2.blend"))
+    nodes = bpy.data.objects["Tri"].material_slots[0].material.node_tree.nodes
+    assert [nodes[f"DGPC {layer} UV"].uv_map for layer in ("Decal", "Decal_2")] == ["Decal", "Decal_2"]
+    assert nodes["DGPC Decal Image"].image == nodes["DGPC Decal_2 Image"].image
 
 
 def test_shards_together_run_every_job_once(scene, tmp_path, capsys):
