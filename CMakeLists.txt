@@ -9,7 +9,7 @@ endif()
 option(DGPC_BUILD_TESTS "Build the GoogleTest suite" ${_dgpc_top})
 option(DGPC_BUILD_BENCH "Build the benchmark" ${_dgpc_top})
 option(DGPC_BUILD_CLI "Build the dgpc command-line tool" ${_dgpc_top})
-option(DGPC_BUILD_PYTHON "Build the pybind11 module for CPython 3.11 (Blender's Python)" ${_dgpc_top})
+option(DGPC_BUILD_PYTHON "Build the pybind11 module for CPython 3.11 and, where found, 3.13 (Blender's Pythons)" ${_dgpc_top})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -23,7 +23,7 @@ import bpy  # noqa: E402  (first: the bpy module puts addon_utils on sys.path)
 import addon_utils  # noqa: E402
 import numpy as np  # noqa: E402
 
-from dgpc_decal import bl_mesh, core, stamping  # noqa: E402
+from dgpc_decal import bl_compat, bl_mesh, core, stamping  # noqa: E402
 
 
 def wave_grid(n):
@@ -39,10 +39,7 @@ def wave_grid(n):
     mesh.loops.add(len(corners))
     mesh.loops.foreach_set("vertex_index", corners)
     mesh.polygons.add(n * n)
-    mesh.polygons.foreach_set("loop_start", np.arange(0, len(corners), 4, dtype=np.int32))
-    if bpy.app.version < (4, 0, 0):
-        # 3.x stores face sizes; 4.x derives them from the next face's loop_start.
-        mesh.polygons.foreach_set("loop_total", np.full(n * n, 4, dtype=np.int32))
+    bl_compat.set_faces(mesh, np.arange(0, len(corners), 4, dtype=np.int32), np.full(n * n, 4, dtype=np.int32))
     mesh.update(calc_edges=True)
     obj = bpy.data.objects.new("Wave", mesh)
     bpy.context.scene.collection.objects.link(obj)

@@ -29,21 +29,47 @@ if(DGPC_BUILD_PYTHON)
     COMMAND ${DGPC_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(pytest PROPERTIES ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_BINARY_DIR}/addon;DGPC_CLI=$<TARGET_FILE:dgpc_cli>")
+  if(DGPC_PYTHON313_USED)  # the same on Blender 5.x's Python, with its own build of the module
+    add_test(NAME pytest_py313
+      COMMAND ${DGPC_PYTHON313_USED} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(pytest_py313 PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_BINARY_DIR}/addon;DGPC_CLI=$<TARGET_FILE:dgpc_cli>")
+  endif()
 endif()
 
 if(DGPC_BUILD_PYTHON)
-  # The add-on in background Blender: Debian's Blender 3.4 and PyPI's bpy 4.x
-  # (the project's .venv, made by scripts/setup.sh). Both exit with pytest's code.
+  # The full add-on suite in background Blender, on every supported version:
+  # Debian's Blender 3.4, PyPI's bpy 4.5 (.venv, CPython 3.11) and bpy 5.x
+  # (.venv313, CPython 3.13), all made by scripts/setup.sh. Each exits with pytest's code.
   set(DGPC_BLENDER "/usr/bin/blender" CACHE FILEPATH "Debian's Blender 3.x")
   set(DGPC_BPY_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python with the bpy 4.x module")
-  add_test(NAME blender_3x
-    COMMAND ${DGPC_BLENDER} -b --factory-startup --python-exit-code 1 --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/run.py)
-  add_test(NAME blender_bpy4x COMMAND ${DGPC_BPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/blender/run.py)
-  set_tests_properties(blender_3x blender_bpy4x PROPERTIES ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon"
+  set(DGPC_BPY5_PYTHON "${PROJECT_SOURCE_DIR}/.venv313/bin/python" CACHE FILEPATH "Python with the bpy 5.x module")
+  set(_run ${CMAKE_CURRENT_SOURCE_DIR}/blender/run.py)
+  set(_ext_check ${CMAKE_CURRENT_SOURCE_DIR}/blender/extension_check.py)
+  set(_ext_zip ${CMAKE_BINARY_DIR}/dgpc_decal_extension.zip)
+  add_test(NAME blender_3x COMMAND ${DGPC_BLENDER} -b --factory-startup --python-exit-code 1 --python ${_run})
+  add_test(NAME blender_bpy4x COMMAND ${DGPC_BPY_PYTHON} ${_run})
+  # The 4.2+ extension package (made by scripts/build_extension.sh) installs and works;
+  # each version checks that it loaded its own build of _dgpc from the one zip.
+  add_test(NAME extension_bpy4x COMMAND ${DGPC_BPY_PYTHON} ${_ext_check} ${_ext_zip}
+    ${CMAKE_BINARY_DIR}/extension_user_4x)
+  set(_blender_tests blender_3x blender_bpy4x)
+  if(DGPC_PYTHON313_USED AND EXISTS "${DGPC_BPY5_PYTHON}")
+    add_test(NAME blender_bpy5x COMMAND ${DGPC_BPY5_PYTHON} ${_run})
+    add_test(NAME extension_bpy5x COMMAND ${DGPC_BPY5_PYTHON} ${_ext_check} ${_ext_zip}
+      ${CMAKE_BINARY_DIR}/extension_user_5x)
+    list(APPEND _blender_tests blender_bpy5x)
+  else()
+    # No CPython 3.13 here: the 5.x entries still run, and report themselves skipped, with the reason.
+    set(_reason "skipped: no CPython 3.13 on this machine (scripts/setup.sh found none under pyenv), so no .venv313 with bpy 5.x")
+    foreach(t blender_bpy5x extension_bpy5x)
+      add_test(NAME ${t} COMMAND sh -c "echo '${t}: ${_reason}'; exit 77")
+      set_tests_properties(${t} PROPERTIES SKIP_RETURN_CODE 77)
+    endforeach()
+    message(STATUS "dgpc: blender_bpy5x and extension_bpy5x will report as skipped: no CPython 3.13")
+  endif()
+  set_tests_properties(${_blender_tests} PROPERTIES ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon"
     TIMEOUT 600)
-  # The 4.2+ extension package (made by scripts/build_extension.sh) installs and works.
-  add_test(NAME extension_bpy4x COMMAND ${DGPC_BPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/blender/extension_check.py
-    ${CMAKE_BINARY_DIR}/dgpc_decal_extension.zip ${CMAKE_BINARY_DIR}/extension_user)
 endif()
 
 if(DGPC_BUILD_BENCH)

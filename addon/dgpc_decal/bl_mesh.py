@@ -6,7 +6,7 @@ layer or attribute other than the ones named by the caller.
 
 import numpy as np
 
-from . import core
+from . import bl_compat, core
 
 
 def read_arrays(mesh, known: core.MeshArrays | None = None) -> core.MeshArrays:
@@ -16,27 +16,15 @@ def read_arrays(mesh, known: core.MeshArrays | None = None) -> core.MeshArrays:
     n, n_faces, n_corners = len(mesh.vertices), len(mesh.polygons), len(mesh.loops)
     co = np.empty(n * 3, dtype=np.float32)
     corner_vertices = np.empty(n_corners, dtype=np.int32)
-    corner_edges = edge_vertices = None
-    attributes = mesh.attributes
-    if all(name in attributes for name in ("position", ".corner_vert", ".corner_edge", ".edge_verts")):
-        # Blender 4.x stores these as generic attributes: a bulk copy, ~100x faster
-        # than the per-element vertices/loops paths.
-        attributes["position"].data.foreach_get("vector", co)
-        attributes[".corner_vert"].data.foreach_get("value", corner_vertices)
-        corner_edges = np.empty(n_corners, dtype=np.int32)
-        edge_vertices = np.empty(2 * len(mesh.edges), dtype=np.int32)
-        attributes[".corner_edge"].data.foreach_get("value", corner_edges)
-        attributes[".edge_verts"].data.foreach_get("value", edge_vertices)
-    else:  # Blender 3.x
-        mesh.vertices.foreach_get("co", co)
-        mesh.loops.foreach_get("vertex_index", corner_vertices)
+    # 4.0+: bulk copies of generic attributes, ~100x faster than the per-element paths.
+    corner_edges, edge_vertices = bl_compat.read_mesh(mesh, co, corner_vertices)
     arrays = core.MeshArrays(co.reshape(n, 3), None, corner_vertices, corner_edges, edge_vertices)
     if arrays.same_faces_as(known, n_faces):
         # Face starts have no bulk path (~30 ms at 1M faces); these 2 reads cost ~3 ms.
         arrays.face_offsets = known.face_offsets
         return arrays
     offsets = np.empty(n_faces + 1, dtype=np.int32)
-    mesh.polygons.foreach_get("loop_start", offsets[:-1])
+    bl_compat.read_face_starts(mesh, offsets[:-1])
     offsets[-1] = n_corners
     # Blender keeps each face's corners contiguous and in face order, so the
     # starts alone give the sizes (loop_total would cost another pass).
@@ -97,12 +85,7 @@ def write_uv(mesh, name: str, uv: np.ndarray, make_active: bool = False) -> None
     layer = layers.get(name)
     if layer is None:
         layer = layers.new(name=name, do_init=False)
-    flat = np.ascontiguousarray(uv, dtype=np.float32).ravel()
-    attr = mesh.attributes.get(layer.name)
-    if attr is not None and attr.data_type == "FLOAT2":
-        attr.data.foreach_set("vector", flat)  # Blender 4.x: UV maps are attributes; a bulk copy
-    else:
-        layer.data.foreach_set("uv", flat)  # Blender 3.x
+    bl_compat.write_uv(mesh, layer, np.ascontiguousarray(uv, dtype=np.float32).ravel())
     if make_active:
         layers.active = layer
         layer.active_render = True

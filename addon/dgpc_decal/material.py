@@ -1,11 +1,14 @@
 """Decal materials: an image read through the decal UV layer, clipped outside
 [0, 1], mixed over the object's existing surface shader by the image's alpha.
 
-Node types and sockets used here are the same in Blender 3.4 and 4.x
-(UV Map, Image Texture with CLIP, Principled 'Base Color', Mix Shader).
+Node types and sockets used here are the same in Blender 3.4, 4.x and 5.x
+(UV Map, Image Texture with CLIP, Principled 'Base Color', Mix Shader); what
+differs (use_nodes) is in bl_compat.
 """
 
 import bpy
+
+from . import bl_compat
 
 
 def _output_node(tree):
@@ -29,9 +32,8 @@ def add_decal_layer(obj, image, uv_layer: str) -> list:
             # Shared with other objects, which lack the decal's UV map: give this
             # object its own copy rather than change theirs.
             mat = slot.material = mat.copy()
-        if mat.node_tree is None:  # 5.0 deprecates touching use_nodes when the tree exists
-            colour = tuple(mat.diffuse_color)
-            mat.use_nodes = True
+        colour = tuple(mat.diffuse_color)
+        if bl_compat.ensure_node_tree(mat):
             principled = next((n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"), None)
             if principled is not None:  # keep the look the material had without nodes
                 principled.inputs["Base Color"].default_value = colour

@@ -3,12 +3,24 @@
 import glob
 import importlib
 import os
+import re
 import sys
 
 BUILD_HINT = (
     "build it with `bash scripts/build.sh` in the dgpc checkout (it needs CPython "
     f"{sys.version_info.major}.{sys.version_info.minor}), then reinstall the add-on from build/addon"
 )
+
+
+def built_pythons(files) -> list:
+    """The CPython versions ('3.11', ...) that the `_dgpc` files were built for, from
+    their ABI suffixes (`_dgpc.cpython-311-x86_64-linux-gnu.so`)."""
+    found = set()
+    for f in files:
+        m = re.match(r"_dgpc\.cpython-(\d)(\d+)", os.path.basename(f))
+        if m:
+            found.add((int(m.group(1)), int(m.group(2))))
+    return [f"{a}.{b}" for a, b in sorted(found)]
 
 
 def load():
@@ -22,11 +34,12 @@ def load():
     except ImportError as error:
         message = str(error)
         here = os.path.dirname(os.path.abspath(__file__))
-        built = [os.path.basename(f) for f in glob.glob(os.path.join(here, "_dgpc*.so"))]
+        built = sorted(os.path.basename(f) for f in glob.glob(os.path.join(here, "_dgpc*.so")))
         if built and "No module named" in message:
+            has = ", ".join(built_pythons(built)) or ", ".join(built)
             raise ImportError(
-                f"dgpc: the native module {built[0]} was built for another Python; this Blender runs "
-                f"{sys.version.split()[0]}; {BUILD_HINT}") from error
+                f"dgpc: this Blender runs Python {sys.version.split()[0]}, but the add-on's native module "
+                f"is built only for Python {has}; {BUILD_HINT}") from error
         if "No module named" in message:
             raise ImportError(f"dgpc: the native module is missing from the add-on; {BUILD_HINT}") from error
         raise ImportError(

@@ -1,6 +1,8 @@
 """The add-on's pure logic (dgpc_decal.core), without Blender."""
 
 import math
+import re
+import sys
 
 import numpy as np
 import pytest
@@ -194,9 +196,13 @@ def test_native_module_errors_say_how_to_build(monkeypatch):
         raise ImportError(f"No module named '{name}'")
 
     monkeypatch.setattr(native.importlib, "import_module", missing)
-    # A module for another Python sits in the folder but Python looks for its own tag.
-    monkeypatch.setattr(native.glob, "glob", lambda pattern: ["/x/_dgpc.cpython-312-x86_64-linux-gnu.so"])
-    with pytest.raises(ImportError, match=r"_dgpc.cpython-312-x86_64-linux-gnu.so was built for another Python"):
+    # Modules for other Pythons sit in the folder but Python looks for its own tag:
+    # the error names the running Python and the ones the package has.
+    monkeypatch.setattr(native.glob, "glob", lambda pattern: ["/x/_dgpc.cpython-314-x86_64-linux-gnu.so",
+                                                              "/x/_dgpc.cpython-39-x86_64-linux-gnu.so"])
+    running = sys.version.split()[0]
+    with pytest.raises(ImportError, match=rf"runs Python {re.escape(running)}, but the add-on's native module "
+                                          r"is built only for Python 3\.9, 3\.14; build it with"):
         native.load()
     monkeypatch.setattr(native.glob, "glob", lambda pattern: [])
     with pytest.raises(ImportError, match="native module is missing from the add-on; build it with"):
