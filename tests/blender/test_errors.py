@@ -1,6 +1,5 @@
-"""Every error report of the add-on and the background scripts, in background
-Blender (3.4, bpy 4.5, bpy 5.x): the message names what is wrong, and a refused
-stamp leaves the mesh as it was."""
+"""Every error report of the add-on, in background Blender (3.4, bpy 4.5, bpy 5.x):
+the message names what is wrong, and a refused stamp leaves the mesh as it was."""
 
 import os
 import sys
@@ -134,62 +133,9 @@ def test_corners_out_of_face_order_are_refused():
         bl_mesh.read_arrays(Mesh())
 
 
-# === The background script's errors: one line each, exit code 1 (usage: 2).
-
-@pytest.fixture
-def stamp_decal():
-    sys.path.insert(0, SCRIPTS)
-    import stamp_decal as module
-
-    yield module
-    sys.path.remove(SCRIPTS)
-
-
-def one_line_error(capsys, module, argv):
-    with pytest.raises(SystemExit) as exit_info:
-        module.main(argv)
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("stamp_decal: error:"), err
-    return exit_info.value.code, err[0]
-
-
-def test_script_job_errors(scene, stamp_decal, tmp_path, capsys):
-    grid_object(n=2)
-    bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    cases = [
-        ({"object": "Camera", "vertex": 0, "size": 1}, "job 0: object 'Camera' is a CAMERA, not a mesh"),
-        ({"object": "Grid", "vertex": 0}, "job 0: the job has no size"),
-        ({"object": "Grid", "size": 1}, "job 0: the job needs cursor, point or vertex"),
-        ({"object": "Grid", "point": 5, "size": 1}, "job 0: TypeError: "),  # any other error: named by its type
-    ]
-    for job, message in cases:
-        jobs = tmp_path / "jobs.json"
-        jobs.write_text('{"jobs": [%s]}' % __import__("json").dumps(job))
-        code, line = one_line_error(capsys, stamp_decal, ["--batch", str(jobs)])
-        assert code == 1 and message in line, line
-
-
-def test_script_batch_file_errors(scene, stamp_decal, tmp_path, capsys):
-    bad = tmp_path / "bad.json"
-    for text, message in (('{"jobs": [1, 2]}', "'jobs' must be a list of objects"),
-                          ('{"jobs": {"object": "Grid"}}', "'jobs' must be a list of objects"),
-                          ('{"work": []}', "'jobs'"),
-                          ("not json", "Expecting value")):
-        bad.write_text(text)
-        code, line = one_line_error(capsys, stamp_decal, ["--batch", str(bad)])
-        assert code == 1 and line.startswith(f"stamp_decal: error: {bad}: ") and message in line, line
-    code, line = one_line_error(capsys, stamp_decal, ["--batch", str(tmp_path / "missing.json")])
-    assert code == 1 and "No such file or directory" in line
-
-
-def test_script_usage_errors(scene, stamp_decal, capsys):
-    for argv, message in ((["--vertex", "0"], "give --object and --size (or --batch)"),
-                          (["--object", "Grid", "--size", "1"], "give one of --cursor, --point X Y Z, --vertex K")):
-        with pytest.raises(SystemExit) as exit_info:
-            stamp_decal.main(argv)
-        assert exit_info.value.code == 2
-        assert message in capsys.readouterr().err
-
+# === The background scripts: their job, batch-file and usage errors are tested
+# with the scripts (tests/python/test_jobs.py, tests/blender/test_scripts.py);
+# here the one that comes before any of them, a checkout without a build.
 
 def test_script_without_a_built_addon(monkeypatch, tmp_path):
     sys.path.insert(0, SCRIPTS)
