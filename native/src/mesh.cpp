@@ -81,7 +81,7 @@ void Mesh::validate_input() const {
                        " but face_vertices has " + std::to_string(n_corners()) + " entries");
   // Offsets first, so that nothing below reads past face_vertices.
   for (int f = 0; f < n_faces(); ++f) {
-    const int size = face_offsets_[f + 1] - face_offsets_[f];
+    const long long size = static_cast<long long>(face_offsets_[f + 1]) - face_offsets_[f];  // any two ints
     if (size < 3)
       throw InvalidInput("face " + std::to_string(f) + " has " + std::to_string(size) +
                          " vertices; a face needs at least 3");

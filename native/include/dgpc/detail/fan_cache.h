@@ -66,8 +66,10 @@ class FanCache {
   void prefetch(int node) const {
     const Entry& e = entries_[node];
     if (e.tri_begin < 0) return;
-    const char* p = reinterpret_cast<const char*>(triangles_.data() + e.tri_begin);
-    for (int line = 0; line < 4; ++line) __builtin_prefetch(p + 64 * line);
+    if (e.tri_count > 0) {  // else triangles_ may be empty, its data() null
+      const char* p = reinterpret_cast<const char*>(triangles_.data() + e.tri_begin);
+      for (int line = 0; line < 4; ++line) __builtin_prefetch(p + 64 * line);
+    }
     if (e.quad_count == 0) return;
     const char* q = reinterpret_cast<const char*>(quads_.data() + e.quad_begin);
     for (int line = 0; line < 7; ++line) __builtin_prefetch(q + 64 * line);
