@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(g++ make cmake pkg-config libglm-dev libgtest-dev libtinyobjloader-dev
           python3-dev python3-numpy python3-pytest python3-venv pybind11-dev blender libcgal-dev
           libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libsm6 libgl1 libegl1)  # last line: bpy headless
+packages+=(clang-14 libclang-rt-14-dev llvm-14)  # scripts/sanitize.sh: ASan, UBSan, libFuzzer, llvm-symbolizer
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -30,4 +31,13 @@ if ! "$venv/bin/python" -c "import bpy, pytest, scikit_build_core, pybind11, pot
   "$venv/bin/python" -m pip install -q --disable-pip-version-check "bpy==$bpy_version" pytest \
     scikit-build-core pybind11 potpourri3d==1.4.0 \
     > "$root/.venv/pip.log" 2>&1 || { tail -n 20 "$root/.venv/pip.log"; exit 1; }
+fi
+
+# Adobe Lagrange's DGPC, the measured peer of scripts/evaluate.sh and tests/python/test_evaluation.py.
+lagrange_version=6.49.0
+if ! "$venv/bin/python" -c "import lagrange.geodesic, importlib.metadata as m, sys; sys.exit(m.version('adobe-lagrange') != '$lagrange_version')" \
+    > /dev/null 2>&1; then
+  echo "setup: installing adobe-lagrange==$lagrange_version into .venv"
+  "$venv/bin/python" -m pip install -q --disable-pip-version-check "adobe-lagrange==$lagrange_version" \
+    > "$root/.venv/pip-lagrange.log" 2>&1 || { tail -n 20 "$root/.venv/pip-lagrange.log"; exit 1; }
 fi

@@ -10,3 +10,4 @@ rm -rf "$root/build/extension_user"
 ctest_bin=$(command -v /usr/bin/ctest || command -v ctest)
 cd "$root/build"
 "$ctest_bin" --output-on-failure -j2
+bash "$root/scripts/sanitize.sh"  # the sanitizer stage: ASan+UBSan build-asan/, the suites under it, 60 s per fuzz target
