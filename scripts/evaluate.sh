@@ -2,7 +2,9 @@
 # The evaluation (issue 4), one command: installs what it needs, builds, and runs
 # bench/evaluation, which writes docs/evaluation.md and docs/evaluation/*.png
 # (the paper's Tables 1-4 and Figures 10-18 for DGPC, ExpMap, geometry-central's
-# log map and the exact reference). A few minutes on a 2-core machine.
+# log map, Adobe Lagrange's DGPC and the exact reference, and local-query timings
+# against Lagrange). A few minutes on a 2-core machine. setup.sh installs
+# adobe-lagrange into .venv.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bash "$root/scripts/setup.sh"

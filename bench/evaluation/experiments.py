@@ -4,6 +4,7 @@
     exact_cases()     Table 2: plane, cone and hemisphere against their known answers
     convergence()     Figure 10: the hemisphere under dyadic refinement
     local_disks()     Tables 3-4: every (or an even subsample of) vertex as base point
+    local_timing()    radius-limited queries on growing grids, DGPC against Lagrange
     distortion()      Figures 11-18: sigma per face for one decal per mesh
 """
 
@@ -149,6 +150,20 @@ def sphere_reference(mesh: meshes.TriMesh):
     return np.arccos(np.clip(p[:, 2], -1.0, 1.0)), np.mod(np.arctan2(p[:, 1], p[:, 0]), TWO_PI)
 
 
+def cube_corner_reference(mesh: meshes.TriMesh):
+    """cube_corner(): source = the corner, an interior vertex with angle sum 3 pi / 2 whose
+    faces are flat and star-shaped from it: r = |v|; theta = (4/3) (phi - phi_ref), phi the
+    angle unrolled counter-clockwise (normals into the octant) over z = 0 (+x to +y),
+    x = 0 (+y to +z) and y = 0 (+z to +x), phi_ref that of DGPC's theta = 0 vertex."""
+    p = mesh.positions
+    x, y, z = p[:, 0], p[:, 1], p[:, 2]
+    phi = np.where(z == 0, np.arctan2(y, x),
+                   np.where(y == 0, math.pi + np.arctan2(x, z), 0.5 * math.pi + np.arctan2(z, y)))
+    f = int(np.min(np.nonzero(np.any(mesh.faces == 0, axis=1))[0]))
+    ref = int(mesh.faces[f][(list(mesh.faces[f]).index(0) + 1) % 3])
+    return np.linalg.norm(p, axis=1), np.mod((phi - phi[ref]) * (4.0 / 3.0), TWO_PI)
+
+
 def whole_errors(mesh, method, solvers: Solvers, reference) -> measures.PointErrors:
     r_ref, t_ref = reference(mesh)
     q = solvers.get(mesh, method).query(0)
@@ -271,7 +286,7 @@ def local_disks(mesh, methods, solvers: Solvers, stride=1, log=print) -> DiskRes
             try:
                 # ExpMap's radius bounds edge-path distance, which exceeds the geodesic one.
                 q = solvers.get(mesh, m).query(v, 2.0 * radius)
-            except ValueError:
+            except (ValueError, RuntimeError):  # RuntimeError: Lagrange's assertions
                 result.failures[m] += 1
                 continue
             spent[m] += time.perf_counter() - t
@@ -290,6 +305,56 @@ def local_disks(mesh, methods, solvers: Solvers, stride=1, log=print) -> DiskRes
     log(f"  tables 3-4: {mesh.name} ({len(base_points)} base points, radius {radius:.3g}) " +
         ", ".join(f"{m} d {s.max_d_max:.2g} a {s.max_a_max:.2g}" for m, s in result.stats.items()))
     return result
+
+
+# === Local queries: the cost of a radius
+
+@dataclass
+class LocalTiming:
+    mesh: str
+    n: int
+    radius: float
+    source: int
+    ms: dict = field(default_factory=dict)       # method -> median ms per query (the bare library call)
+    reached: dict = field(default_factory=dict)  # method -> vertices with a value
+    runs: int = 0
+
+
+def local_timing(sizes, methods, radius_in_edges=5.0, repeats=5, log=print):
+    """A fixed disk (radius = radius_in_edges grid spacings around the middle vertex) on
+    unit-square grids of (k+1)^2 vertices: what a local query costs as the mesh grows.
+    Each method's bare Python call (ours: Solver.compute(vertex=, max_distance=), which
+    returns the sparse result; Lagrange: single_source_geodesic(..., radius=), which
+    fills two per-vertex attributes), in turn, after one warm-up each, medians."""
+    out = []
+    for k in sizes:
+        mesh = meshes.triangle_grid(k, k, 1.0 / k, name=f"grid {k + 1}²")
+        v = (k // 2) * (k + 1) + k // 2
+        radius = radius_in_edges / k
+        row = LocalTiming(mesh.name, mesh.n_vertices, radius, v, runs=repeats)
+        calls = {}
+        for m in methods:
+            solver = ALL[m](mesh)
+            if m == "Lagrange":
+                calls[m] = (lambda s=solver: s.run(v, radius), lambda s=solver: int((
+                    s.surface.attribute("@geodesic_distance").data >= 0).sum()))
+            else:
+                calls[m] = (lambda s=solver: s.raw(v, radius), lambda s=solver: len(s.raw(v, radius).vertices))
+        times = {m: [] for m in methods}
+        for m in methods:
+            calls[m][0]()
+            row.reached[m] = calls[m][1]()
+        for rep in range(repeats):
+            order = methods[rep % len(methods):] + methods[:rep % len(methods)]
+            for m in order:
+                t, _ = _ms(calls[m][0])
+                times[m].append(t)
+        row.ms = {m: statistics.median(times[m]) for m in methods}
+        log(f"  local timing: {mesh.name} ({mesh.n_vertices:,}) " + ", ".join(
+            f"{m} {row.ms[m]:.3g} ms ({row.reached[m]} reached)" for m in methods))
+        out.append(row)
+        del calls
+    return out
 
 
 # === Figures 11-18

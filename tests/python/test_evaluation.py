@@ -57,6 +57,34 @@ def needs_potpourri3d(test):
     return run
 
 
+@functools.lru_cache(maxsize=None)
+def venv_has(module: str) -> bool:
+    if not VENV_PYTHON.exists():
+        return False
+    return subprocess.run([str(VENV_PYTHON), "-c", f"import {module}"], capture_output=True).returncode == 0
+
+
+def needs_lagrange(test):
+    """Run `test` here if adobe-lagrange imports, else in .venv/bin/python (scripts/setup.sh
+    installs it there), else skip: with a .venv it runs."""
+
+    @functools.wraps(test)
+    def run(*args, **kwargs):
+        if importlib.util.find_spec("lagrange") is not None:
+            return test(*args, **kwargs)
+        if os.environ.get(CHILD) != "1" and VENV_PYTHON.exists():
+            assert venv_has("lagrange.geodesic"), "adobe-lagrange is missing from .venv: run scripts/setup.sh"
+            child = subprocess.run(
+                [str(VENV_PYTHON), "-m", "pytest", "-q", "-p", "no:cacheprovider", f"{__file__}::{test.__name__}"],
+                env={**os.environ, CHILD: "1"}, capture_output=True, text=True)
+            assert child.returncode == 0, child.stdout + child.stderr
+            assert " passed" in child.stdout and "skipped" not in child.stdout, child.stdout
+            return None
+        pytest.skip("adobe-lagrange is neither importable here nor in .venv (scripts/setup.sh installs it)")
+
+    return run
+
+
 def needs_exact():
     return pytest.mark.skipif(importlib.util.find_spec("_dgpc_exact") is None,
                               reason="_dgpc_exact is not built (bench/exact, CGAL)")
@@ -314,3 +342,48 @@ def test_vector_heat_on_the_cone_apex():
     assert e.a_max < 5e-3 and e.a_avg < 1e-3
     local = methods.VHM(m).query(0, max_distance=0.5)
     assert 0 < len(local.vertices) < m.n_vertices and local.distance.max() <= 0.5
+
+
+# === Adobe Lagrange's DGPC in DGPC's convention
+
+@needs_lagrange
+def test_lagrange_mapping_on_a_planar_grid():
+    """Lagrange's theta (from ref_dir, in (-pi, pi]) mapped onto ours is the Euclidean
+    polar angle from our theta = 0 edge, at interior, boundary and corner vertices, on a
+    grid whose diagonals alternate (so the seed facets differ); r is the distance.
+    Lagrange's own acos costs it about 1e-8 there."""
+    m = meshes.triangle_grid(12, 12, 0.1, alternating=True)
+    lag = methods.Lagrange(m)
+    for v in (6 * 13 + 6, 6 * 13 + 7, 5, 0, 13 * 13 - 1, 12):
+        r0, t0 = plane_polar(m.positions, v, default_reference(m, v))
+        live = r0 > 0
+        # Lagrange's theta = 0 along our edge (the default), or along anything else.
+        for ref_dir in (None, (0.3, -0.8, 0.2), (-1.0, 0.1, 5.0)):
+            q = lag.query(v, ref_dir=ref_dir)
+            assert len(q.vertices) == m.n_vertices and q.angle.min() >= 0 and q.angle.max() < TWO_PI
+            r, t = on(q, np.arange(m.n_vertices))
+            assert np.abs(r - r0).max() < 1e-12, v
+            assert measures.angle_difference(t[live], t0[live]).max() < 1e-6, (v, ref_dir)
+            if ref_dir is not None:  # so the mapping removed a real offset
+                raw = np.mod(lag.surface.attribute("@polar_angle").data, TWO_PI)
+                assert measures.angle_difference(raw[live], t0[live]).min() > 0.05, (v, ref_dir)
+    # A radius: values on the disk (and its front) only, and the same values there.
+    local = lag.query(6 * 13 + 6, max_distance=0.25)
+    whole = lag.query(6 * 13 + 6)
+    assert 0 < len(local.vertices) < m.n_vertices
+    r_w, t_w = on(whole, local.vertices)
+    inside = local.distance <= 0.25
+    np.testing.assert_allclose(local.distance[inside], r_w[inside], rtol=0, atol=1e-12)
+
+
+@needs_lagrange
+def test_lagrange_on_the_cone_apex_and_cube_corner():
+    """Curved, interior sources with known answers: the mapped angles are the cone's and
+    the cube corner's polar angles (scaled by 2 pi / angle sum, as ours), up to Lagrange's
+    acos error; DGPC gets them to machine precision."""
+    for mesh, reference in ((meshes.cone(3), experiments.cone_reference),
+                            (meshes.cube_corner(6), experiments.cube_corner_reference)):
+        e = measures.point_errors(*reference(mesh), *polar_everywhere("Lagrange", mesh, 0))
+        assert e.d_max < 1e-12 and e.a_max < 1e-6, mesh.name
+        ours = measures.point_errors(*reference(mesh), *polar_everywhere("DGPC", mesh, 0))
+        assert max(ours.d_max, ours.a_max) < 1e-13, mesh.name
