@@ -31,9 +31,12 @@ symbolizer=$(command -v llvm-symbolizer-14 || true)
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1
 
-# GoogleTest and the CLI test (ctest); the Python-driven tests follow separately.
+# GoogleTest and the CLI test (ctest). Left out by name: tests run by a Python or
+# Blender (lower-case names starting py, blender, bpy, extension; pytest follows
+# below, with the runtime preloaded). GoogleTest names start with a capital letter.
+# A test too slow for this build is not added when DGPC_SANITIZE is ON (CMake).
 cd "$build"
-"$ctest_bin" --output-on-failure -j2 -E '^(pytest|blender_3x|blender_bpy4x|extension_bpy4x)$'
+"$ctest_bin" --output-on-failure -j2 -E '^(py|blender|bpy|extension)'
 stage "GoogleTest and CLI ok"
 
 # pytest with the module under ASan: CPython itself is not instrumented, so the
