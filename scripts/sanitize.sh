@@ -48,10 +48,12 @@ stage "pytest ok"
 
 # Fuzzing, the three targets at once for FUZZ_SECONDS each: new inputs go to
 # build-asan/corpus, findings to build-asan/fuzz-findings. First each target runs
-# once over its saved reproducers in fuzz/findings/TARGET (fixed bugs stay fixed).
-# Targets in KNOWN_FINDINGS still have an open finding of issue 9 item 3 (the OFF
-# header counts are not checked against the file size: fuzz/findings/read_off):
-# their findings are printed but do not fail the stage. Empty it once that is fixed.
+# once over the reproducers of fixed findings in fuzz/findings/TARGET (so they stay
+# fixed; open ones wait in fuzz/findings/open/TARGET, moved up when fixed).
+# Targets in KNOWN_FINDINGS have an open finding that 60 s of fuzzing finds every
+# time (issue 9 item 3: the OFF header counts are not checked against the file
+# size, fuzz/findings/open/read_off): their findings are printed but do not fail
+# the stage. Empty it once that is fixed.
 known_findings=${KNOWN_FINDINGS-read_off}
 fuzz_failed=0
 fuzz_target() {  # fuzz_target NAME: regression run, then fuzzing; returns libFuzzer's status
