@@ -12,6 +12,7 @@ add_executable(dgpc_tests
   native/atan2_pair_test.cpp
   native/nonconvex_shapes.cpp
   native/nonconvex_test.cpp
+  native/sanitizer_findings_test.cpp
 )
 # Real meshes fetched by scripts/fetch_meshes.sh; tests skip when they are absent.
 set(DGPC_MESH_DIR "${PROJECT_SOURCE_DIR}/.cache/meshes" CACHE PATH "Folder of real test meshes")
