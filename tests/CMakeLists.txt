@@ -10,6 +10,7 @@ add_executable(dgpc_tests
   native/uv_test.cpp
   native/exp_map_test.cpp
   native/atan2_pair_test.cpp
+  native/radius_test.cpp
 )
 # Real meshes fetched by scripts/fetch_meshes.sh; tests skip when they are absent.
 set(DGPC_MESH_DIR "${PROJECT_SOURCE_DIR}/.cache/meshes" CACHE PATH "Folder of real test meshes")
@@ -18,6 +19,16 @@ target_link_libraries(dgpc_tests PRIVATE dgpc dgpc_io GTest::gtest GTest::gtest_
 target_compile_options(dgpc_tests PRIVATE -Wall -Wextra)
 include(GoogleTest)
 gtest_discover_tests(dgpc_tests DISCOVERY_TIMEOUT 60)
+
+# The sweep (issue 9): every vertex of three real meshes and 500 of a fourth as
+# sources, whole-mesh and radius-limited. A benchmark's size: Release builds only.
+add_executable(dgpc_sweep_tests native/shapes.cpp native/test_support.cpp native/sweep_test.cpp)
+target_compile_definitions(dgpc_sweep_tests PRIVATE DGPC_MESH_DIR="${DGPC_MESH_DIR}")
+target_link_libraries(dgpc_sweep_tests PRIVATE dgpc dgpc_io GTest::gtest GTest::gtest_main)
+target_compile_options(dgpc_sweep_tests PRIVATE -Wall -Wextra)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  gtest_discover_tests(dgpc_sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
 
 if(DGPC_BUILD_CLI)
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:dgpc_cli>)

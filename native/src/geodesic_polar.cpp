@@ -72,12 +72,6 @@ void GeodesicPolarSolver::seed(int node, double r, double theta) {
   n.angle = theta;
 }
 
-double GeodesicPolarSolver::expand_limit(int node) const {
-  // Covering: a face reaching into the radius has its vertices within one edge of
-  // it, and their updates come from neighbours within one more edge.
-  return cover_faces_ ? max_distance_ + 2.0 * mesh_.node_max_edge(node) : max_distance_;
-}
-
 void GeodesicPolarSolver::accept(int i, double r, double theta, int pa, int pb) {
   NodeState& n = nodes_[i];
   if (n.state == kUntouched) {
@@ -92,7 +86,9 @@ void GeodesicPolarSolver::accept(int i, double r, double theta, int pa, int pb) 
   n.angle = theta;
   n.parent_a = pa;
   n.parent_b = pb;
-  if (changed && r < expand_limit(i)) heap_.push_or_decrease(i, r);
+  // Every change is pushed, whatever its distance: a limited query then pops
+  // what the whole-mesh query pops, in the same order, until it stops (see propagate).
+  if (changed) heap_.push_or_decrease(i, r);
 }
 
 // === The extended Euclidean update (paper eqs. 7-14) of node i from the edge
@@ -209,9 +205,89 @@ __attribute__((always_inline)) inline void GeodesicPolarSolver::relax(int i, int
   accept(i, candidate, theta, pa, pb);
 }
 
+// === For a limited query's stop (see propagate): the largest distance held by
+// a vertex of the node's faces, and the largest half perimeter of its faces.
+double GeodesicPolarSolver::partners_max(int node, const detail::FanCache::Span& fan) const {
+  double m = 0.0;
+  for (const detail::FanTriangle* t = fan.tri_begin; t < fan.tri_end; ++t)
+    m = std::max({m, nodes_[t->next].distance, nodes_[t->prev].distance});
+  for (const detail::FanQuad* q = fan.quad_begin; q < fan.quad_end; ++q)
+    m = std::max({m, nodes_[q->a].distance, nodes_[q->b].distance, nodes_[q->c].distance});
+  for (const int* c = mesh_.node_corners_begin(node); c < mesh_.node_corners_end(node); ++c) {
+    const int f = mesh_.corner_face(*c);
+    if (mesh_.face_size(f) > 4)
+      for (int q = mesh_.face_begin(f); q < mesh_.face_end(f); ++q)
+        m = std::max(m, nodes_[mesh_.corner_node(q)].distance);
+  }
+  return m;
+}
+
+double GeodesicPolarSolver::half_perimeter(int node, const detail::FanCache::Span& fan) const {
+  double half = 0.0;
+  for (const detail::FanTriangle* t = fan.tri_begin; t < fan.tri_end; ++t)
+    half = std::max(half, 0.5 * (t->to_next + t->to_prev + t->next_prev));
+  for (const detail::FanQuad* q = fan.quad_begin; q < fan.quad_end; ++q)
+    half = std::max(half, 0.5 * (q->l_a + q->l_ab + q->l_bc + q->l_c));
+  for (const int* c = mesh_.node_corners_begin(node); c < mesh_.node_corners_end(node); ++c)
+    if (mesh_.face_size(mesh_.corner_face(*c)) > 4) half = std::max(half, 0.5 * face_perimeter(mesh_.corner_face(*c)));
+  return half;
+}
+
+double GeodesicPolarSolver::face_perimeter(int f) const {
+  double perimeter = 0.0;
+  for (int q = mesh_.face_begin(f); q < mesh_.face_end(f); ++q)
+    perimeter +=
+        glm::length(mesh_.position(mesh_.corner_vertex(mesh_.next_corner(q))) - mesh_.position(mesh_.corner_vertex(q)));
+  return perimeter;
+}
+
 // === Algorithm 1: label-correcting propagation over the fan records.
+//
+// Where a limited query stops, and why it gives the whole-mesh values. R is
+// max_distance; T is the set of nodes that must come out as in a whole-mesh
+// query: r <= R (more with cover_faces, below). The partners of a node i are
+// the vertices of its faces: every update of i reads two of them, the popped
+// node j and the far end k of the edge (j, k), and nothing else.
+//
+//  (a) Same steps. Every change is pushed (accept), whatever its distance, so
+//      a limited query pops exactly what the whole-mesh query pops, in the
+//      same order, until it stops: the two states are bit-identical there.
+//  (b) The stop. Each pop of a node i of T raises M to the largest value its
+//      partners hold just after it (i's pop has given each of them a value),
+//      and the query stops once the least key in the heap exceeds M. Values
+//      only decrease and every decrease is pushed, so by then every partner of
+//      every node of T has been popped with its present value, and each update
+//      of i from (j, k) has been evaluated at the later of the pops of j and k,
+//      with the present values of both. That covers both ways a vertex inside
+//      R is updated late: through a face whose other vertex k lies beyond R (k
+//      is a partner, so it was expanded, however late its value came), and the
+//      same-parent refresh after such a neighbour improves (its pop redid the
+//      update). A node of T is then a fixed point of every update the
+//      whole-mesh query can apply to it with the present values.
+//  (c) After the stop the whole-mesh query goes on with keys above M. None of
+//      those nodes is a partner of a node of T (a partner holds at most M), so
+//      none of their pops updates T. A node of T could change later only after
+//      one of its partners decreases, which takes a chain of updates from
+//      beyond M, each landing below the key of the pop that made it. Nothing in
+//      this rule bounds such chains (a Euclidean update can land up to an edge
+//      below its parents); the sweep tests (every vertex of three real meshes
+//      and 500 of a fourth as sources, several radii, and every fixture, with
+//      and without cover_faces) check that none occurs.
+//
+// With cover_faces, T is the nodes with r <= C, a radius that grows from R: to
+// (R + 2 h)(1 + eps) for each pop of a node of T, h the largest half perimeter
+// of its faces, and at the start for the faces at the seeds. Once a vertex v
+// of a face f (half perimeter h_f) is in T with r_v <= R + h_f, which holds
+// for a face reaching into the disk, f's other vertices w hold r_w <= (r_v +
+// h_f)(1 + eps) <= C (v's pop offered them at most r_v + |vw|, and |vw| <= h_f),
+// so the whole face is reported with whole-mesh values.
+template <bool kLimited>
 void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
+  const double slack = (1.0 + eps) * (1.0 + 1e-12);
   while (!heap_.empty()) {
+    if constexpr (kLimited) {
+      if (heap_.top_key() > stop_) break;
+    }
     const int j = heap_.pop();
     ++popped_;
     // Large meshes make this loop wait on memory: the next pop's fan starts
@@ -273,6 +349,12 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
         }
       }
     }
+    if constexpr (kLimited) {
+      if (nj.distance <= radius_) {  // j is in T: its face vertices, just updated, must be expanded too
+        if (cover_faces_) radius_ = std::max(radius_, (max_distance_ + 2.0 * half_perimeter(j, fan)) * slack);
+        stop_ = std::max({stop_, radius_, partners_max(j, fan)});
+      }
+    }
   }
 }
 
@@ -285,9 +367,25 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
   const detail::LocalMap map = detail::build_local_map(mesh_, source, options);
   for (const detail::Seed& s : map.seeds) seed(s.node, s.r, s.theta);
   for (const int node : touched_)
-    if (node != map.frozen_source && nodes_[node].distance < expand_limit(node))
-      heap_.push_or_decrease(node, nodes_[node].distance);
-  propagate(options.eps, map.frozen_source);
+    if (node != map.frozen_source) heap_.push_or_decrease(node, nodes_[node].distance);
+  const bool limited = max_distance_ < kInfinity;
+  radius_ = stop_ = max_distance_;
+  if (limited && cover_faces_) {
+    // The faces at the seeds (the source's faces) are met first.
+    for (const int node : touched_)
+      for (const int* c = mesh_.node_corners_begin(node); c < mesh_.node_corners_end(node); ++c)
+        radius_ = std::max(radius_, (max_distance_ + face_perimeter(mesh_.corner_face(*c))) * (1.0 + options.eps) *
+                                        (1.0 + 1e-12));
+    stop_ = radius_;
+  }
+  if (limited) propagate<true>(options.eps, map.frozen_source);
+  else propagate<false>(options.eps, map.frozen_source);
+  if (limited) {
+    // Report T only: r <= R, or r <= C with cover_faces (see propagate).
+    reported_.clear();
+    for (const int node : touched_)
+      if (nodes_[node].distance <= radius_) reported_.push_back(node);
+  }
 
   // === Sparse result per vertex. A split vertex reports its nearest fan.
   PolarCoordinates result;
@@ -295,7 +393,8 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
   result.resolved_source = map.resolved;
   result.mirrored = map.mirror;
   const auto order =
-      detail::nearest_node_per_vertex(mesh_, touched_, mark_, [&](int node) { return nodes_[node].distance; });
+      detail::nearest_node_per_vertex(mesh_, limited ? reported_ : touched_, mark_,
+                                      [&](int node) { return nodes_[node].distance; });
   result.vertices.resize(order.size());
   result.distance.resize(order.size());
   result.angle.resize(order.size());

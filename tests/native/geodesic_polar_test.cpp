@@ -517,7 +517,7 @@ TEST(Solver, ReuseGivesFreshResultsAndLocalQueriesStayLocal) {
   local.max_distance = 0.05;
   const PolarCoordinates small = solver.compute(center, local);
   EXPECT_LT(small.vertices.size(), 200u);
-  EXPECT_LE(small.stats.popped, static_cast<std::int64_t>(small.vertices.size()));
+  EXPECT_LE(small.stats.popped, 2 * static_cast<std::int64_t>(small.vertices.size()));  // the disk and one ring
   const PolarCoordinates fresh = geodesic_polar(mesh, center, local);
   EXPECT_EQ(small.vertices, fresh.vertices);
   EXPECT_EQ(small.distance, fresh.distance);

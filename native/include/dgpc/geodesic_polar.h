@@ -17,15 +17,15 @@ namespace dgpc {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 struct GeodesicPolarOptions {
-  double max_distance = kInfinity;  // vertices beyond this radius get values but are not expanded
+  double max_distance = kInfinity;  // report the vertices with r <= max_distance, each with the value the
+                                    // whole-mesh query gives it (README, "Guarantees")
   double eps = 1e-12;               // accept an update only if it improves r by more than this, relatively
   std::optional<glm::dvec3> direction;  // theta = 0 along this 3D direction; default per source kind
   double snap_tolerance = 1e-6;     // a face point this close to a vertex or edge, relative to the
                                     // local edge length, is treated as that vertex or edge point
-  bool cover_faces = false;         // also expand vertices within twice their longest edge beyond
-                                    // max_distance, so that every face reaching into the radius
-                                    // gets all its vertices, computed from expanded neighbours
-                                    // (decals on coarse meshes)
+  bool cover_faces = false;         // also report every vertex of every face that reaches into the
+                                    // radius (has a vertex with r <= max_distance), with its
+                                    // whole-mesh value too (decals on coarse meshes)
 };
 
 /// Tangent basis at the source. theta = 0 along e1, theta = pi/2 along e2;
@@ -87,8 +87,11 @@ class GeodesicPolarSolver {
 
   void reset();
   void seed(int node, double r, double theta);
+  template <bool kLimited>
   void propagate(double eps, int frozen_source);
-  double expand_limit(int node) const;  // expand below this distance
+  double partners_max(int node, const detail::FanCache::Span& fan) const;
+  double half_perimeter(int node, const detail::FanCache::Span& fan) const;
+  double face_perimeter(int f) const;
   void relax(int i, int j, const NodeState& nj, int k, int sigma, const Geometry& g, double eps, int frozen_source);
   void accept(int i, double r, double theta, int pa, int pb);
 
@@ -101,6 +104,9 @@ class GeodesicPolarSolver {
   std::int64_t popped_ = 0;
   double max_distance_ = kInfinity;
   bool cover_faces_ = false;
+  double radius_ = kInfinity;   // a limited query's guaranteed radius: max_distance, more with cover_faces
+  double stop_ = kInfinity;     // a limited query pops while the least key is <= this
+  std::vector<int> reported_;   // a limited query's nodes within radius_
 };
 
 /// One-shot wrapper around GeodesicPolarSolver.

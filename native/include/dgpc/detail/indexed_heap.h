@@ -14,6 +14,8 @@ class IndexedHeap {
   bool empty() const { return entries_.empty(); }
   /// The node with the smallest key (the heap must not be empty).
   int top() const { return entries_[0].node; }
+  /// The smallest key (the heap must not be empty).
+  double top_key() const { return entries_[0].key; }
 
   /// Insert `node` or lower its key. Callers only ever lower keys.
   void push_or_decrease(int node, double key) {
