@@ -2,8 +2,9 @@
 //
 //   dgpc_bench [--repeat K] [--quick] [MESH.off|MESH.obj ...]
 //
-// Prints CSV: method,mesh,n_vertices,max_distance,reached,ms,vertices_per_ms,step_ratio
-// where ms is the median of K runs after one warm-up run. Ratios between rows
+// Prints CSV: method,mesh,n_vertices,max_distance,reached,ms,vertices_per_ms,step_ratio,popped
+// where ms is the median of K runs after one warm-up run, and popped the heap
+// pops of one run (a local DGPC query pops a ring beyond the disk it reports). Ratios between rows
 // of one run are the figures to quote; absolute times drift on shared machines.
 
 #include <algorithm>
@@ -108,12 +109,15 @@ void run(const std::string& name, const Mesh& mesh, int source, double radius, i
   }
   const double a = median(t_dgpc), b = median(t_plain), e = median(t_exp);
   const std::string r = std::isinf(radius) ? "inf" : std::to_string(radius);
-  std::printf("dgpc,%s,%d,%s,%zu,%.3f,%.0f,%.4f\n", name.c_str(), mesh.n_vertices(), r.c_str(), polar.vertices.size(),
-              a, polar.vertices.size() / a, polar.stats.step_ratio);
-  std::printf("expmap,%s,%d,%s,%zu,%.3f,%.0f,%.4f\n", name.c_str(), mesh.n_vertices(), r.c_str(), exp.vertices.size(),
-              e, exp.vertices.size() / e, exp.stats.step_ratio);
-  std::printf("dijkstra,%s,%d,%s,%zu,%.3f,%.0f,%.4f\n", name.c_str(), mesh.n_vertices(), r.c_str(),
-              plain.vertices.size(), b, plain.vertices.size() / b, static_cast<double>(plain.popped) / plain.vertices.size());
+  std::printf("dgpc,%s,%d,%s,%zu,%.3f,%.0f,%.4f,%lld\n", name.c_str(), mesh.n_vertices(), r.c_str(),
+              polar.vertices.size(), a, polar.vertices.size() / a, polar.stats.step_ratio,
+              static_cast<long long>(polar.stats.popped));
+  std::printf("expmap,%s,%d,%s,%zu,%.3f,%.0f,%.4f,%lld\n", name.c_str(), mesh.n_vertices(), r.c_str(),
+              exp.vertices.size(), e, exp.vertices.size() / e, exp.stats.step_ratio,
+              static_cast<long long>(exp.stats.popped));
+  std::printf("dijkstra,%s,%d,%s,%zu,%.3f,%.0f,%.4f,%lld\n", name.c_str(), mesh.n_vertices(), r.c_str(),
+              plain.vertices.size(), b, plain.vertices.size() / b,
+              static_cast<double>(plain.popped) / plain.vertices.size(), static_cast<long long>(plain.popped));
   std::fflush(stdout);
 }
 
@@ -141,7 +145,7 @@ int main(int argc, char** argv) {
     else if (a == "--quick") quick = true;
     else files.push_back(a);
   }
-  std::printf("method,mesh,n_vertices,max_distance,reached,ms,vertices_per_ms,step_ratio\n");
+  std::printf("method,mesh,n_vertices,max_distance,reached,ms,vertices_per_ms,step_ratio,popped\n");
   const double inf = dgpc::kInfinity;
 
   // Whole-mesh runs.

@@ -213,6 +213,7 @@ double GeodesicPolarSolver::partners_max(int node, const detail::FanCache::Span&
     m = std::max({m, nodes_[t->next].distance, nodes_[t->prev].distance});
   for (const detail::FanQuad* q = fan.quad_begin; q < fan.quad_end; ++q)
     m = std::max({m, nodes_[q->a].distance, nodes_[q->b].distance, nodes_[q->c].distance});
+  if (fan.poly_begin == fan.poly_end) return m;  // no larger faces
   for (const int* c = mesh_.node_corners_begin(node); c < mesh_.node_corners_end(node); ++c) {
     const int f = mesh_.corner_face(*c);
     if (mesh_.face_size(f) > 4)
@@ -228,6 +229,7 @@ double GeodesicPolarSolver::half_perimeter(int node, const detail::FanCache::Spa
     half = std::max(half, 0.5 * (t->to_next + t->to_prev + t->next_prev));
   for (const detail::FanQuad* q = fan.quad_begin; q < fan.quad_end; ++q)
     half = std::max(half, 0.5 * (q->l_a + q->l_ab + q->l_bc + q->l_c));
+  if (fan.poly_begin == fan.poly_end) return half;
   for (const int* c = mesh_.node_corners_begin(node); c < mesh_.node_corners_end(node); ++c)
     if (mesh_.face_size(mesh_.corner_face(*c)) > 4) half = std::max(half, 0.5 * face_perimeter(mesh_.corner_face(*c)));
   return half;

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -25,15 +26,19 @@
 namespace dgpc::test {
 namespace {
 
+// Every vertex as the source, except on bunny00: 500 of its 37,706 (fixed seed).
+// fandisk, the largest share, runs as two tests (even and odd sources) so that
+// ctest -j2 can balance it.
 struct SweepCase {
   std::string file;
-  int samples;  // 0: every vertex
+  int shard, shards;
 };
 
-class Sweep : public ::testing::TestWithParam<SweepCase> {};
+class RealMeshSweep : public ::testing::TestWithParam<SweepCase> {};
 
-TEST_P(Sweep, WholeIsBoundedAndRadiusEqualsWhole) {
+TEST_P(RealMeshSweep, WholeIsBoundedAndRadiusEqualsWhole) {
   const std::string path = std::string(DGPC_MESH_DIR) + "/" + GetParam().file;
+  const int samples = GetParam().file == "bunny00.off" ? 500 : 0;
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "not fetched: " << path;
   MeshArrays a = read_mesh(path);
   const Mesh mesh(std::move(a.positions), std::move(a.face_offsets), std::move(a.face_vertices));
@@ -46,12 +51,12 @@ TEST_P(Sweep, WholeIsBoundedAndRadiusEqualsWhole) {
   const double h = edge_sum / edges;  // mean edge length
 
   std::vector<int> sources;
-  if (GetParam().samples == 0) {
-    for (int v = 0; v < n; ++v) sources.push_back(v);
+  if (samples == 0) {
+    for (int v = GetParam().shard; v < n; v += GetParam().shards) sources.push_back(v);
   } else {
     std::mt19937 rng(20121);  // fixed seed
     std::uniform_int_distribution<int> pick(0, n - 1);
-    for (int k = 0; k < GetParam().samples; ++k) sources.push_back(pick(rng));
+    for (int k = 0; k < samples; ++k) sources.push_back(pick(rng));
   }
 
   GeodesicPolarSolver solver(mesh);
@@ -93,10 +98,17 @@ TEST_P(Sweep, WholeIsBoundedAndRadiusEqualsWhole) {
   EXPECT_EQ(bad_radius, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Cgal, Sweep,
-                         ::testing::Values(SweepCase{"eight.off", 0}, SweepCase{"elephant.off", 0},
-                                           SweepCase{"fandisk.off", 0}, SweepCase{"bunny00.off", 500}),
-                         [](const auto& info) { return info.param.file.substr(0, info.param.file.find('.')); });
+void PrintTo(const SweepCase& c, std::ostream* os) { *os << c.file << " " << c.shard << "/" << c.shards; }
+
+INSTANTIATE_TEST_SUITE_P(Cgal, RealMeshSweep,
+                         ::testing::Values(SweepCase{"eight.off", 0, 1}, SweepCase{"elephant.off", 0, 1},
+                                           SweepCase{"fandisk.off", 0, 2}, SweepCase{"fandisk.off", 1, 2},
+                                           SweepCase{"bunny00.off", 0, 1}),
+                         [](const auto& info) {
+                           const SweepCase& c = info.param;
+                           return c.file.substr(0, c.file.find('.')) +
+                                  (c.shards > 1 ? "_" + std::to_string(c.shard) : std::string());
+                         });
 
 }  // namespace
 }  // namespace dgpc::test
