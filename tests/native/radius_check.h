@@ -21,8 +21,12 @@ namespace dgpc::test {
 /// each comparison costs what the radius holds, not the mesh size.
 class WholeReference {
  public:
-  explicit WholeReference(const Mesh& mesh) : mesh_(mesh), r_(mesh.n_vertices(), kInfinity), t_(mesh.n_vertices()),
-                                              mark_(mesh.n_vertices(), 0) {}
+  explicit WholeReference(const Mesh& mesh)
+      : mesh_(mesh), r_(mesh.n_vertices(), kInfinity), t_(mesh.n_vertices()), mark_(mesh.n_vertices(), 0),
+        split_(mesh.n_vertices(), 0) {
+    for (int c = 0; c < mesh.n_corners(); ++c)
+      if (mesh.corner_node(c) != mesh.corner_vertex(c)) split_[mesh.corner_vertex(c)] = 1;
+  }
 
   /// Takes the whole-mesh query; radii compared later must not exceed `cap`.
   void set(const PolarCoordinates& whole, double cap = kInfinity) {
@@ -57,8 +61,13 @@ class WholeReference {
       for (size_t k = 0; k < disk; ++k)
         for (const int* c = mesh_.vertex_corners_begin(required[k]); c < mesh_.vertex_corners_end(required[k]); ++c) {
           const int f = mesh_.corner_face(*c);
+          // A face at a split vertex (bow-tie, cut) may hang on a fan other than the
+          // one that vertex reports, so the per-vertex result cannot tell: skipped.
+          bool at_split = false;
+          for (int q = mesh_.face_begin(f); q < mesh_.face_end(f); ++q) at_split |= split_[mesh_.corner_vertex(q)] != 0;
+          if (at_split) continue;
           for (int q = mesh_.face_begin(f); q < mesh_.face_end(f); ++q)
-            if (!mark_[mesh_.corner_vertex(q)]) {
+            if (!mark_[mesh_.corner_vertex(q)] && r_[mesh_.corner_vertex(q)] < kInfinity) {
               mark_[mesh_.corner_vertex(q)] = 1;
               required.push_back(mesh_.corner_vertex(q));
             }
@@ -95,7 +104,7 @@ class WholeReference {
  private:
   const Mesh& mesh_;
   std::vector<double> r_, t_;
-  std::vector<char> mark_;
+  std::vector<char> mark_, split_;
   std::vector<int> by_distance_;
   double cap_ = kInfinity;
 };

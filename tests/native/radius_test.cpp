@@ -83,6 +83,37 @@ TEST(Radius, EveryFixtureEqualsTheWholeMesh) {
   }
 }
 
+// Meshes with tolerated defects (a split bow-tie vertex, a fin on an interior
+// edge, a Moebius strip's cut), and a coarse eps: the same equality, each
+// against the whole-mesh query with the same options.
+TEST(Radius, DefectMeshesAndACoarseEpsEqualTheWholeMesh) {
+  const std::vector<NamedMesh> meshes{{"bowtie", bowtie()}, {"fin", grid_with_fin()}, {"moebius", moebius(12)}};
+  for (const NamedMesh& named : meshes) {
+    SCOPED_TRACE(named.name);
+    const Mesh mesh = make_mesh(named.arrays);
+    const double size = mesh_size(mesh);
+    GeodesicPolarSolver solver(mesh);
+    WholeReference reference(mesh);
+    int bad = 0;
+    for (const double eps : {1e-12, 1e-4}) {
+      for (int v = 0; v < mesh.n_vertices(); ++v) {
+        GeodesicPolarOptions options;
+        options.eps = eps;
+        reference.set(solver.compute(Source::at_vertex(v), options));
+        for (const double fraction : {0.1, 0.25, 0.5}) {
+          for (const bool cover : {false, true}) {
+            options.max_distance = fraction * size;
+            options.cover_faces = cover;
+            bad += reference.compare(solver.compute(Source::at_vertex(v), options), options.max_distance, cover,
+                                     named.name + " eps " + std::to_string(eps));
+            if (bad > 20) FAIL() << "too many failures";
+          }
+        }
+      }
+    }
+  }
+}
+
 // The reported disk stays local: on a fine grid a small radius pops a few
 // hundred nodes, and the disk comes out exact (the plane's geodesics are straight).
 TEST(Radius, SmallRadiusOnALargeGridStaysLocalAndExact) {
