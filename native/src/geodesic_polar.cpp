@@ -213,10 +213,12 @@ double GeodesicPolarSolver::partners_max(int node, const detail::FanCache::Span&
     m = std::max({m, nodes_[t->next].distance, nodes_[t->prev].distance});
   for (const detail::FanQuad* q = fan.quad_begin; q < fan.quad_end; ++q)
     m = std::max({m, nodes_[q->a].distance, nodes_[q->b].distance, nodes_[q->c].distance});
-  if (fan.poly_begin == fan.poly_end) return m;  // no larger faces
+  if (fan.poly_begin == fan.poly_end) return m;  // no other records
+  // Larger faces (and any face recorded in the polygon run), from the mesh:
+  // every corner of every face of size 4 and up, whatever its record.
   for (const int* c = mesh_.node_corners_begin(node); c < mesh_.node_corners_end(node); ++c) {
     const int f = mesh_.corner_face(*c);
-    if (mesh_.face_size(f) > 4)
+    if (mesh_.face_size(f) >= 4)
       for (int q = mesh_.face_begin(f); q < mesh_.face_end(f); ++q)
         m = std::max(m, nodes_[mesh_.corner_node(q)].distance);
   }
@@ -231,7 +233,7 @@ double GeodesicPolarSolver::half_perimeter(int node, const detail::FanCache::Spa
     half = std::max(half, 0.5 * (q->l_a + q->l_ab + q->l_bc + q->l_c));
   if (fan.poly_begin == fan.poly_end) return half;
   for (const int* c = mesh_.node_corners_begin(node); c < mesh_.node_corners_end(node); ++c)
-    if (mesh_.face_size(mesh_.corner_face(*c)) > 4) half = std::max(half, 0.5 * face_perimeter(mesh_.corner_face(*c)));
+    if (mesh_.face_size(mesh_.corner_face(*c)) >= 4) half = std::max(half, 0.5 * face_perimeter(mesh_.corner_face(*c)));
   return half;
 }
 
@@ -257,15 +259,17 @@ double GeodesicPolarSolver::face_perimeter(int f) const {
 //  (b) The stop. Each pop of a node i of T raises M to the largest value its
 //      partners hold just after it (i's pop has given each of them a value),
 //      and the query stops once the least key in the heap exceeds M. Values
-//      only decrease and every decrease is pushed, so by then every partner of
-//      every node of T has been popped with its present value, and each update
-//      of i from (j, k) has been evaluated at the later of the pops of j and k,
-//      with the present values of both. That covers both ways a vertex inside
-//      R is updated late: through a face whose other vertex k lies beyond R (k
-//      is a partner, so it was expanded, however late its value came), and the
-//      same-parent refresh after such a neighbour improves (its pop redid the
-//      update). A node of T is then a fixed point of every update the
-//      whole-mesh query can apply to it with the present values.
+//      only decrease, and accept() pushes a decrease in a limited query exactly
+//      when it does in the whole-mesh one, so by then every partner of every
+//      node of T has been popped with every value the whole-mesh query would
+//      expand it with so far, and each update of i from (j, k) has been
+//      evaluated at the later of the pops of j and k, with the present values
+//      of both. That covers both ways a vertex inside R is updated late:
+//      through a face whose other vertex k lies beyond R (k is a partner, so it
+//      was expanded, however late its value came), and the same-parent refresh
+//      after such a neighbour improves (its pop redid the update). A node of T
+//      is then a fixed point of every update the whole-mesh query can apply to
+//      it with the present values.
 //  (c) After the stop the whole-mesh query goes on with keys above M. None of
 //      those nodes is a partner of a node of T (a partner holds at most M), so
 //      none of their pops updates T. A node of T could change later only after
