@@ -5,12 +5,12 @@ add_executable(dgpc_tests
   native/test_support.cpp
   native/mesh_test.cpp
   native/geodesic_polar_test.cpp
+  native/radius_test.cpp
   native/mesh_io_test.cpp
   native/real_mesh_test.cpp
   native/uv_test.cpp
   native/exp_map_test.cpp
   native/atan2_pair_test.cpp
-  native/radius_test.cpp
 )
 # Real meshes fetched by scripts/fetch_meshes.sh; tests skip when they are absent.
 set(DGPC_MESH_DIR "${PROJECT_SOURCE_DIR}/.cache/meshes" CACHE PATH "Folder of real test meshes")
