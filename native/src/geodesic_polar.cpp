@@ -205,46 +205,6 @@ __attribute__((always_inline)) inline void GeodesicPolarSolver::relax(int i, int
   accept(i, candidate, theta, pa, pb);
 }
 
-// === For a limited query's stop (see propagate): the largest distance held by
-// a vertex of the node's faces, and the largest half perimeter of its faces.
-double GeodesicPolarSolver::partners_max(int node, const detail::FanCache::Span& fan) const {
-  double m = 0.0;
-  for (const detail::FanTriangle* t = fan.tri_begin; t < fan.tri_end; ++t)
-    m = std::max({m, nodes_[t->next].distance, nodes_[t->prev].distance});
-  for (const detail::FanQuad* q = fan.quad_begin; q < fan.quad_end; ++q)
-    m = std::max({m, nodes_[q->a].distance, nodes_[q->b].distance, nodes_[q->c].distance});
-  if (fan.poly_begin == fan.poly_end) return m;  // no other records
-  // Larger faces (and any face recorded in the polygon run), from the mesh:
-  // every corner of every face of size 4 and up, whatever its record.
-  for (const int* c = mesh_.node_corners_begin(node); c < mesh_.node_corners_end(node); ++c) {
-    const int f = mesh_.corner_face(*c);
-    if (mesh_.face_size(f) >= 4)
-      for (int q = mesh_.face_begin(f); q < mesh_.face_end(f); ++q)
-        m = std::max(m, nodes_[mesh_.corner_node(q)].distance);
-  }
-  return m;
-}
-
-double GeodesicPolarSolver::half_perimeter(int node, const detail::FanCache::Span& fan) const {
-  double half = 0.0;
-  for (const detail::FanTriangle* t = fan.tri_begin; t < fan.tri_end; ++t)
-    half = std::max(half, 0.5 * (t->to_next + t->to_prev + t->next_prev));
-  for (const detail::FanQuad* q = fan.quad_begin; q < fan.quad_end; ++q)
-    half = std::max(half, 0.5 * (q->l_a + q->l_ab + q->l_bc + q->l_c));
-  if (fan.poly_begin == fan.poly_end) return half;
-  for (const int* c = mesh_.node_corners_begin(node); c < mesh_.node_corners_end(node); ++c)
-    if (mesh_.face_size(mesh_.corner_face(*c)) >= 4) half = std::max(half, 0.5 * face_perimeter(mesh_.corner_face(*c)));
-  return half;
-}
-
-double GeodesicPolarSolver::face_perimeter(int f) const {
-  double perimeter = 0.0;
-  for (int q = mesh_.face_begin(f); q < mesh_.face_end(f); ++q)
-    perimeter +=
-        glm::length(mesh_.position(mesh_.corner_vertex(mesh_.next_corner(q))) - mesh_.position(mesh_.corner_vertex(q)));
-  return perimeter;
-}
-
 // === Algorithm 1: label-correcting propagation over the fan records.
 //
 // Where a limited query stops, and why it gives the whole-mesh values. R is
@@ -362,6 +322,46 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
       }
     }
   }
+}
+
+// === For a limited query's stop (see propagate): the largest distance held by
+// a vertex of the node's faces, and the largest half perimeter of its faces.
+double GeodesicPolarSolver::partners_max(int node, const detail::FanCache::Span& fan) const {
+  double m = 0.0;
+  for (const detail::FanTriangle* t = fan.tri_begin; t < fan.tri_end; ++t)
+    m = std::max({m, nodes_[t->next].distance, nodes_[t->prev].distance});
+  for (const detail::FanQuad* q = fan.quad_begin; q < fan.quad_end; ++q)
+    m = std::max({m, nodes_[q->a].distance, nodes_[q->b].distance, nodes_[q->c].distance});
+  if (fan.poly_begin == fan.poly_end) return m;  // no other records
+  // Larger faces (and any face recorded in the polygon run), from the mesh:
+  // every corner of every face of size 4 and up, whatever its record.
+  for (const int* c = mesh_.node_corners_begin(node); c < mesh_.node_corners_end(node); ++c) {
+    const int f = mesh_.corner_face(*c);
+    if (mesh_.face_size(f) >= 4)
+      for (int q = mesh_.face_begin(f); q < mesh_.face_end(f); ++q)
+        m = std::max(m, nodes_[mesh_.corner_node(q)].distance);
+  }
+  return m;
+}
+
+double GeodesicPolarSolver::half_perimeter(int node, const detail::FanCache::Span& fan) const {
+  double half = 0.0;
+  for (const detail::FanTriangle* t = fan.tri_begin; t < fan.tri_end; ++t)
+    half = std::max(half, 0.5 * (t->to_next + t->to_prev + t->next_prev));
+  for (const detail::FanQuad* q = fan.quad_begin; q < fan.quad_end; ++q)
+    half = std::max(half, 0.5 * (q->l_a + q->l_ab + q->l_bc + q->l_c));
+  if (fan.poly_begin == fan.poly_end) return half;
+  for (const int* c = mesh_.node_corners_begin(node); c < mesh_.node_corners_end(node); ++c)
+    if (mesh_.face_size(mesh_.corner_face(*c)) >= 4) half = std::max(half, 0.5 * face_perimeter(mesh_.corner_face(*c)));
+  return half;
+}
+
+double GeodesicPolarSolver::face_perimeter(int f) const {
+  double perimeter = 0.0;
+  for (int q = mesh_.face_begin(f); q < mesh_.face_end(f); ++q)
+    perimeter +=
+        glm::length(mesh_.position(mesh_.corner_vertex(mesh_.next_corner(q))) - mesh_.position(mesh_.corner_vertex(q)));
+  return perimeter;
 }
 
 PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const GeodesicPolarOptions& options) {
