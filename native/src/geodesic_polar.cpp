@@ -242,7 +242,9 @@ __attribute__((always_inline)) inline void GeodesicPolarSolver::relax(int i, int
 //
 // With cover_faces, T is the nodes with r <= C, a radius that grows from R: to
 // (R + 2 h)(1 + eps) for each pop of a node of T, h the largest half perimeter
-// of its faces, and at the start for the faces at the seeds. Once a vertex v
+// of its faces, and at the start for the faces at the seeds. (A node popped
+// beyond C that C later grows past joins T with the partners it had then: their
+// values have only decreased since.) Once a vertex v
 // of a face f (half perimeter h_f) is in T with r_v <= R + h_f, which holds
 // for a face reaching into the disk, f's other vertices w hold r_w <= (r_v +
 // h_f)(1 + eps) <= C (v's pop offered them at most r_v + |vw|, and |vw| <= h_f),
@@ -317,8 +319,30 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
     }
     if constexpr (kLimited) {
       if (nj.distance <= radius_) {  // j is in T: its face vertices, just updated, must be expanded too
-        if (cover_faces_) radius_ = std::max(radius_, (max_distance_ + 2.0 * half_perimeter(j, fan)) * slack);
-        stop_ = std::max({stop_, radius_, partners_max(j, fan)});
+        stop_ = std::max(stop_, partners_max(j, fan));
+        if (cover_faces_) grow_radius((max_distance_ + 2.0 * half_perimeter(j, fan)) * slack, slack);
+      } else if (cover_faces_) {
+        // Not in T yet, but C may grow past it later: then it joins T as popped now.
+        deferred_.push_back({nj.distance, partners_max(j, fan), half_perimeter(j, fan)});
+      }
+    }
+  }
+}
+
+// With cover_faces: C grows to `radius`, and the nodes popped beyond the old C
+// that it now holds join T (their half perimeters may grow C further).
+void GeodesicPolarSolver::grow_radius(double radius, double slack) {
+  while (radius > radius_) {
+    radius_ = radius;
+    stop_ = std::max(stop_, radius_);
+    for (size_t k = 0; k < deferred_.size();) {
+      if (deferred_[k].distance <= radius_) {
+        stop_ = std::max(stop_, deferred_[k].partners_max);
+        radius = std::max(radius, (max_distance_ + 2.0 * deferred_[k].half_perimeter) * slack);
+        deferred_[k] = deferred_.back();
+        deferred_.pop_back();
+      } else {
+        ++k;
       }
     }
   }
@@ -376,6 +400,7 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
     if (node != map.frozen_source) heap_.push_or_decrease(node, nodes_[node].distance);
   const bool limited = max_distance_ < kInfinity;
   radius_ = stop_ = max_distance_;
+  deferred_.clear();
   if (limited && cover_faces_) {
     // The faces at the seeds (the source's faces) are met first.
     for (const int node : touched_)

@@ -45,7 +45,8 @@ class WholeReference {
   /// The README's guarantee: every vertex with r <= R (1 - 1e-12) in the
   /// whole-mesh query is in `limited` with r equal to 1e-12 relative and theta
   /// to 1e-9; with `cover_faces`, so is every vertex of every face that has
-  /// such a vertex. Without it, `limited` reports nothing beyond R. Returns the
+  /// such a vertex. Every vertex `limited` reports has its whole-mesh value;
+  /// without `cover_faces`, it reports nothing beyond R. Returns the
   /// number of mismatches and adds a failure naming `what` and the first few.
   int compare(const PolarCoordinates& limited, double radius, bool cover_faces, const std::string& what) {
     EXPECT_LE(radius, cap_) << what;
@@ -85,9 +86,13 @@ class WholeReference {
       const int v = limited.vertices[k];
       const double r = limited.distance[k], t = limited.angle[k];
       if (!cover_faces && r > radius) fail(v, "reported beyond the radius", r, t);
-      if (!mark_[v]) continue;
-      ++found;
-      mark_[v] = 2;
+      if (mark_[v]) {
+        ++found;
+        mark_[v] = 2;
+      } else if (!(r_[v] < kInfinity)) {
+        continue;  // beyond the reference's cap
+      }
+      // Every reported vertex, required or not, carries its whole-mesh value.
       if (std::abs(r - r_[v]) > 1e-12 * r_[v]) fail(v, "r differs", r, t);
       else if (r_[v] > 0.0 && std::abs(angle_diff(t, t_[v])) > 1e-9) fail(v, "theta differs", r, t);
     }

@@ -23,9 +23,10 @@ struct GeodesicPolarOptions {
   std::optional<glm::dvec3> direction;  // theta = 0 along this 3D direction; default per source kind
   double snap_tolerance = 1e-6;     // a face point this close to a vertex or edge, relative to the
                                     // local edge length, is treated as that vertex or edge point
-  bool cover_faces = false;         // also report every vertex of every face that reaches into the
-                                    // radius (has a vertex with r <= max_distance), with its
-                                    // whole-mesh value too (decals on coarse meshes)
+  bool cover_faces = false;         // also report every vertex within max_distance + 2 h, h the largest
+                                    // half perimeter of the faces met, so that every face reaching
+                                    // into the radius is whole, with whole-mesh values at all its
+                                    // corners (decals on coarse meshes)
 };
 
 /// Tangent basis at the source. theta = 0 along e1, theta = pi/2 along e2;
@@ -92,6 +93,7 @@ class GeodesicPolarSolver {
   double partners_max(int node, const detail::FanCache::Span& fan) const;
   double half_perimeter(int node, const detail::FanCache::Span& fan) const;
   double face_perimeter(int f) const;
+  void grow_radius(double radius, double slack);
   void relax(int i, int j, const NodeState& nj, int k, int sigma, const Geometry& g, double eps, int frozen_source);
   void accept(int i, double r, double theta, int pa, int pb);
 
@@ -107,6 +109,10 @@ class GeodesicPolarSolver {
   double radius_ = kInfinity;   // a limited query's guaranteed radius: max_distance, more with cover_faces
   double stop_ = kInfinity;     // a limited query pops while the least key is <= this
   std::vector<int> reported_;   // a limited query's nodes within radius_
+  struct Deferred {             // cover_faces: a pop beyond radius_, which may grow past it
+    double distance, partners_max, half_perimeter;
+  };
+  std::vector<Deferred> deferred_;
 };
 
 /// One-shot wrapper around GeodesicPolarSolver.
