@@ -3,11 +3,11 @@
 bl_info = {
     "name": "DGPC Geodesic Decals",
     "author": "dgpc",
-    "version": (0, 1, 0),
+    "version": (0, 2, 0),
     "blender": (3, 4, 0),
     "location": "View3D > Sidebar > DGPC",
-    "description": "Stamp decal UVs around the 3D cursor or a vertex with geodesic polar coordinates, "
-                   "and show the area distortion as colors",
+    "description": "Place image decals live on curved meshes with geodesic polar coordinates, "
+                   "and keep a stack of decals that can be edited and re-applied",
     "category": "UV",
 }
 
@@ -19,14 +19,17 @@ def register():
     global _classes
     import bpy
 
+    from . import place, stack_ops, ui
     from .ops import DGPC_OT_stamp_decal
     from .props import DGPC_Settings
-    from .ui import DGPC_PT_main
+    from .stack_props import DGPC_Decal, DGPC_ObjectDecals
 
-    _classes = (DGPC_Settings, DGPC_OT_stamp_decal, DGPC_PT_main)
+    _classes = (DGPC_Settings, DGPC_Decal, DGPC_ObjectDecals, DGPC_OT_stamp_decal, *stack_ops.CLASSES,
+                place.DGPC_OT_place_decal, place.DGPC_OT_edit_decal, *ui.CLASSES)
     for cls in _classes:
         bpy.utils.register_class(cls)
     bpy.types.Scene.dgpc = bpy.props.PointerProperty(type=DGPC_Settings)
+    bpy.types.Object.dgpc = bpy.props.PointerProperty(type=DGPC_ObjectDecals)
 
 
 def unregister():
@@ -34,6 +37,7 @@ def unregister():
 
     from . import stamping
 
+    del bpy.types.Object.dgpc
     del bpy.types.Scene.dgpc
     for cls in reversed(_classes or ()):
         bpy.utils.unregister_class(cls)

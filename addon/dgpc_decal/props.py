@@ -1,7 +1,7 @@
 """The add-on's settings: one PropertyGroup on the scene (Scene.dgpc)."""
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, StringProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, PointerProperty, StringProperty
 
 BASE_ITEMS = [
     ("AUTO", "Auto", "The selected vertex in Edit Mode, else the 3D cursor"),
@@ -18,8 +18,8 @@ class StampProperties:
                         soft_max=10.0, unit="LENGTH")
     rotation: FloatProperty(name="Rotation", description="Counter-clockwise rotation of the image", default=0.0,
                             subtype="ANGLE")
-    uv_layer: StringProperty(name="UV Layer", description="UV layer to stamp into (created if missing)",
-                             default="Decal")
+    uv_layer: StringProperty(name="UV Layer", description="UV layer to stamp into (created if missing); "
+                             "empty: the decal stack chooses where the decal lives", default="Decal")
     write_colors: BoolProperty(name="Distortion Colors", description="Write the area distortion as colors",
                                default=True)
     eps: FloatProperty(name="Eps", description="Relative acceptance threshold of the propagation",
@@ -27,10 +27,19 @@ class StampProperties:
     margin: FloatProperty(name="Margin", description="Extra radius beyond the decal's half-diagonal",
                           default=0.05, min=0.0, max=2.0)
     base: EnumProperty(name="Base Point", items=BASE_ITEMS, default="AUTO")
+    opacity: FloatProperty(name="Opacity", description="How much the image covers what is below it",
+                           default=1.0, min=0.0, max=1.0, subtype="FACTOR")
+    show_result: BoolProperty(name="Show Result", default=True,
+                              description="Switch the 3D View to Material Preview, where the decal shows")
 
 
 STAMP_KEYS = tuple(StampProperties.__annotations__)
 
 
 class DGPC_Settings(StampProperties, bpy.types.PropertyGroup):
-    pass
+    # In the GUI, the stack chooses where a decal lives (scripts name a layer).
+    uv_layer: StringProperty(name="UV Layer", description="UV layer to stamp into; empty (the default): the "
+                             "decal stack chooses", default="")
+    write_colors: BoolProperty(name="Distortion Colors", description="Show the area distortion as colors "
+                               "(Solid > Attribute)", default=False)
+    image: PointerProperty(name="Image", type=bpy.types.Image, description="The decal's image")

@@ -1,6 +1,29 @@
-"""DGPC_PT_main: the sidebar panel (N-panel > DGPC). It only draws."""
+"""The sidebar (N-panel > DGPC): image and placement, the object's decal stack, and an
+Advanced sub-panel. It only draws."""
 
 import bpy
+
+from . import decal_logic
+
+
+class DGPC_UL_decals(bpy.types.UIList):
+    """The decal stack, top of the stack first: select, rename (double click), hide."""
+
+    def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
+        row = layout.row(align=True)
+        if item.image is not None:
+            row.label(text="", icon_value=layout.icon(item.image))
+        else:
+            row.label(text="", icon="IMAGE_DATA")
+        row.prop(item, "name", text="", emboss=False)
+        row.label(text="", icon="UV" if item.kind == "LAYER" else "OBJECT_DATA")
+        row.prop(item, "hide", text="", emboss=False, icon="HIDE_ON" if item.hide else "HIDE_OFF")
+
+    def filter_items(self, context, data, propname):
+        items = getattr(data, propname)
+        flags = [self.bitflag_filter_item] * len(items)
+        order = list(range(len(items) - 1, -1, -1))  # the last decal is on top: shown first
+        return flags, order
 
 
 class DGPC_PT_main(bpy.types.Panel):
@@ -13,6 +36,92 @@ class DGPC_PT_main(bpy.types.Panel):
     def draw(self, context):
         settings = context.scene.dgpc
         layout = self.layout
-        for key in ("size", "rotation", "uv_layer", "base", "write_colors", "margin", "eps"):
-            layout.prop(settings, key)
-        layout.operator("dgpc.stamp_decal")
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        layout.template_ID(settings, "image", new="image.new", open="image.open")
+        col = layout.column()
+        col.prop(settings, "size")
+        col.prop(settings, "rotation")
+        col.prop(settings, "opacity")
+        col.prop(settings, "base", text="Place At")
+        col.prop(settings, "show_result")
+        col.prop(settings, "write_colors", text="Stretch Colors")
+        row = layout.row(align=True)
+        row.scale_y = 1.4
+        row.operator("dgpc.place_decal", text="Place", icon="MOUSE_MOVE")
+        row.operator("dgpc.stamp_decal", text="Stamp", icon="PIVOT_CURSOR")
+        obj = context.active_object
+        if obj is None or obj.type != "MESH":
+            return
+        users = obj.data.users - (1 if obj.data.use_fake_user else 0)
+        if users > 1:
+            box = layout.box()
+            box.label(text=f"Mesh shared by {users} objects", icon="ERROR")
+            box.operator("dgpc.make_single_user")
+        if any(m.show_viewport for m in obj.modifiers):
+            layout.label(text="Decals follow the mesh below modifiers", icon="MODIFIER")
+
+
+class DGPC_PT_stack(bpy.types.Panel):
+    bl_label = "Decals"
+    bl_idname = "DGPC_PT_stack"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "DGPC"
+    bl_parent_id = "DGPC_PT_main"
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type == "MESH"
+
+    def draw(self, context):
+        obj = context.active_object
+        stack = obj.dgpc
+        layout = self.layout
+        row = layout.row()
+        row.template_list("DGPC_UL_decals", "", stack, "decals", stack, "active_index", rows=4)
+        col = row.column(align=True)
+        col.operator("dgpc.edit_decal", text="", icon="GREASEPENCIL")
+        col.operator("dgpc.remove_decal", text="", icon="REMOVE")
+        col.separator()
+        col.operator("dgpc.move_decal", text="", icon="TRIA_UP").direction = "UP"
+        col.operator("dgpc.move_decal", text="", icon="TRIA_DOWN").direction = "DOWN"
+        layout.operator("dgpc.reapply_decals", icon="FILE_REFRESH")
+        if not 0 <= stack.active_index < len(stack.decals):
+            return
+        decal = stack.decals[stack.active_index]
+        col = layout.column()
+        col.use_property_split = True
+        col.use_property_decorate = False
+        col.template_ID(decal, "image", open="image.open")
+        col.prop(decal, "opacity")
+        if decal.kind == "LAYER":
+            col.label(text=f"In {decal.uv_layer}" + ("" if decal.user_layer else f", tile {decal.tile}"), icon="UV")
+        elif decal.decal_object is not None:
+            col.label(text=f"Object {decal.decal_object.name}", icon="OBJECT_DATA")
+        col.label(text=decal_logic.stretch_words(decal.stretch).capitalize(), icon="INFO")
+        if decal.kind == "LAYER":
+            layout.operator("dgpc.extract_decal", icon="DUPLICATE")
+
+
+class DGPC_PT_advanced(bpy.types.Panel):
+    bl_label = "Advanced"
+    bl_idname = "DGPC_PT_advanced"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "DGPC"
+    bl_parent_id = "DGPC_PT_main"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        settings = context.scene.dgpc
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        layout.prop(settings, "uv_layer", text="Layer")
+        layout.prop(settings, "margin")
+        layout.prop(settings, "eps", text="Accept Eps")
+
+
+CLASSES = (DGPC_UL_decals, DGPC_PT_main, DGPC_PT_stack, DGPC_PT_advanced)

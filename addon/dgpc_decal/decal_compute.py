@@ -1,0 +1,223 @@
+"""One decal's patch on a cached native mesh (no bpy): the faces it covers, their
+corners' UVs in the decal's own [0, 1] square, and what the live preview draws.
+
+Shared by the stack (which writes patches into UV layers or mesh-decal objects)
+and by live placement, which calls `Placer.update` on every mouse move: the
+native mesh, its locator and its solver are built once and reused, and a move
+costs what the decal touches.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import core, decal_logic, native
+
+
+@dataclass(frozen=True)
+class DecalShape:
+    size: float                 # world size of the long side
+    aspect: float = 1.0         # width / height of the image
+    rotation: float = 0.0       # radians, counter-clockwise
+    up: tuple | None = None     # world up, None: +Z (or +Y along +Z normals)
+    margin: float = 0.05
+    eps: float = 1e-12
+    mirror: bool = False        # the object's transform mirrors (negative determinant)
+
+
+@dataclass
+class Patch:
+    faces: np.ndarray           # (m,) faces inside the decal's rectangle, sorted
+    face_sizes: np.ndarray      # (m,) their corner counts
+    corners: np.ndarray         # (c,) their corners, face by face
+    uv: np.ndarray              # (c, 2) float32, the rectangle is [0, 1]^2
+    sigma: np.ndarray | None    # (m,) area distortion, None when not asked for
+    folded: np.ndarray          # (m,) bool
+    source: dict                # the resolved base point (core's dict)
+    normal: np.ndarray          # (3,) surface normal at the base point (world)
+    polar_vertices: np.ndarray  # reached vertices
+    polar_distance: np.ndarray
+    polar_angle: np.ndarray
+    timings: dict = field(default_factory=dict)
+
+    @property
+    def max_abs_sigma(self) -> float:
+        if self.sigma is None:
+            return 0.0
+        live = self.sigma[~self.folded]
+        return float(np.max(np.abs(live))) if len(live) else 0.0
+
+    @property
+    def extent(self) -> tuple:
+        """The u range of the patch's corners (the decal's square is [0, 1])."""
+        if len(self.uv) == 0:
+            return (0.0, 1.0)
+        return (float(self.uv[:, 0].min()), float(self.uv[:, 0].max()))
+
+
+def resolve_source(entry, point=None, vertex=None, face=None) -> dict:
+    """A solver source: a vertex, a face with its point (an anchor that still
+    holds), or the nearest surface point to `point`."""
+    if vertex is not None:
+        if not 0 <= vertex < entry.mesh.n_vertices:
+            raise ValueError(f"vertex {vertex} is out of range for {entry.mesh.n_vertices} vertices")
+        return {"vertex": int(vertex)}
+    if point is None:
+        raise ValueError("no base point: give a vertex or a point")
+    if face is not None:
+        return {"face": int(face), "point": np.asarray(point, dtype=float)}
+    hit = entry.nearest(np.asarray(point, dtype=float))
+    if hit["kind"] == "vertex":
+        return {"vertex": hit["vertex"], "face": hit["face"]}
+    if hit["kind"] == "edge":
+        return {"edge": hit["edge"], "face": hit["face"]}
+    return {"face": hit["face"], "point": hit["point"]}
+
+
+def compute_patch(entry, source: dict, shape: DecalShape, with_sigma: bool = True) -> Patch:
+    """The decal's patch around `source` (see resolve_source). Raises ValueError."""
+    dgpc = native.load()
+    clock = time.perf_counter
+    t0 = clock()
+    width, height = decal_logic.decal_extent(shape.size, shape.aspect)
+    solver, mesh = entry.solver, entry.mesh
+    probe = solver.compute(**source, max_distance=1e-300)
+    normal = probe.frame[2]
+    up = np.asarray(shape.up, dtype=float) if shape.up is not None else core.default_up(normal)
+    if np.linalg.norm(np.cross(up, normal)) <= 1e-6 * np.linalg.norm(up) * np.linalg.norm(normal):
+        up = core.default_up(normal)  # the view looks straight along the normal
+    right = dgpc.decal_right(up, normal)
+    radius = decal_logic.reach_radius(shape.size, shape.aspect, shape.margin)
+    polar = solver.compute(**source, direction=right, max_distance=radius, eps=shape.eps, cover_faces=True)
+    t1 = clock()
+    decal = dgpc.decal_uv(mesh, polar, shape.size, -shape.rotation if shape.mirror else shape.rotation)
+    uv = decal["uv"]
+    if shape.mirror:
+        uv[:, 0] = 1.0 - uv[:, 0]
+    decal_logic.square_to_rect(uv, shape.size, shape.aspect)
+    face_sizes = np.diff(entry.arrays.face_offsets)[decal["faces"]]
+    lo, hi, reach = core.per_face_bounds(uv, face_sizes)
+    # As in core.stamp: a folded face counts only near the rectangle (beyond a cut
+    # locus its reversed UV polygon could wrap around the image).
+    near = reach <= 0.5 * (1.0 + shape.margin)
+    folded = decal["folded"]
+    overlaps = (lo[:, 0] <= 1.0) & (lo[:, 1] <= 1.0) & (hi[:, 0] >= 0.0) & (hi[:, 1] >= 0.0)
+    inside = overlaps & (~folded | near)
+    keep = core.repeat_per_corner(inside, face_sizes)
+    t2 = clock()
+    patch = Patch(faces=decal["faces"][inside], face_sizes=face_sizes[inside], corners=decal["corners"][keep],
+                  uv=uv[keep].astype(np.float32), sigma=decal["sigma"][inside] if with_sigma else None,
+                  folded=folded[inside], source=polar.source, normal=np.asarray(normal, dtype=float),
+                  polar_vertices=polar.vertices, polar_distance=polar.distance, polar_angle=polar.angle)
+    patch.timings = {"dgpc": t1 - t0, "uv": t2 - t1}
+    return patch
+
+
+def fan_triangles(face_sizes: np.ndarray) -> np.ndarray:
+    """(t, 3) indices into a face-by-face corner list: each face of k corners as the
+    fan (0, i, i + 1), i = 1 .. k - 2."""
+    face_sizes = np.asarray(face_sizes, dtype=np.int64)
+    if len(face_sizes) == 0:
+        return np.zeros((0, 3), dtype=np.int32)
+    starts = np.concatenate(([0], np.cumsum(face_sizes)[:-1]))
+    k = int(face_sizes[0])
+    if np.all(face_sizes == k):  # all quads or all triangles: no per-face loop
+        i = np.arange(1, k - 1)
+        first = np.repeat(starts, k - 2)
+        second = (starts[:, None] + i[None, :]).ravel()
+        return np.stack([first, second, second + 1], axis=1).astype(np.int32)
+    counts = face_sizes - 2
+    first = np.repeat(starts, counts)
+    offset = np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts) + 1
+    second = first + offset
+    return np.stack([first, second, second + 1], axis=1).astype(np.int32)
+
+
+@dataclass
+class Preview:
+    """What the GPU draws: triangles of the covered faces, lifted a little along the
+    base normal's side of each face, with the decal's UVs (world space)."""
+    positions: np.ndarray       # (v, 3) float32
+    uv: np.ndarray              # (v, 2) float32
+    indices: np.ndarray         # (t, 3) int32
+    centre: np.ndarray          # (3,) the base point
+    patch: Patch
+
+
+class Placer:
+    """Live placement on one mesh (world-space arrays): `update` gives the preview for
+    a surface point under the mouse. Reuses the cache entry's mesh, locator and solver."""
+
+    def __init__(self, cache: core.MeshCache, arrays: core.MeshArrays, key=None, lift: float = 1e-3):
+        self.arrays = arrays
+        self.entry = cache.get(arrays, False, key)
+        self.entry.nearest(np.zeros(3))  # the first query scans; from the second on, the grid answers
+        self.entry.nearest(np.zeros(3))
+        self.lift = lift                # relative to the decal size
+        self.last = None
+
+    def update(self, point, shape: DecalShape, timings: dict | None = None) -> Preview:
+        clock = time.perf_counter
+        t0 = clock()
+        source = resolve_source(self.entry, point=point)
+        t1 = clock()
+        patch = compute_patch(self.entry, source, shape, with_sigma=False)
+        t2 = clock()
+        corner_vertices = self.arrays.corner_vertices[patch.corners]
+        positions = np.asarray(self.arrays.positions, dtype=np.float32)[corner_vertices]
+        indices = fan_triangles(patch.face_sizes)
+        if len(patch.faces):
+            # Lift each face along its own normal (from its first fan triangle), so the
+            # preview is drawn over the surface rather than fighting it for depth.
+            starts = np.concatenate(([0], np.cumsum(patch.face_sizes)[:-1]))
+            p0, p1, p2 = positions[starts], positions[starts + 1], positions[starts + 2]
+            normals = np.cross(p1 - p0, p2 - p0)
+            normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-30)
+            if np.dot(normals.sum(axis=0), patch.normal) < 0:  # the mesh's winding is against the normal
+                normals = -normals
+            positions += (shape.size * self.lift) * core.repeat_per_corner(normals, patch.face_sizes)
+        preview = Preview(positions=positions, uv=patch.uv, indices=indices,
+                          centre=np.asarray(source.get("point", point), dtype=float), patch=patch)
+        t3 = clock()
+        if timings is not None:
+            timings.update(locate=t1 - t0, dgpc=patch.timings["dgpc"], uv=patch.timings["uv"],
+                           triangles=t3 - t2, total=t3 - t0)
+        self.last = preview
+        return preview
+
+
+def face_polygon(arrays: core.MeshArrays, face: int) -> np.ndarray | None:
+    """The face's corner positions, or None when the index is out of range."""
+    if not 0 <= face < len(arrays.face_offsets) - 1:
+        return None
+    a, b = arrays.face_offsets[face], arrays.face_offsets[face + 1]
+    return np.asarray(arrays.positions, dtype=float)[arrays.corner_vertices[a:b]]
+
+
+def anchor_source(entry, arrays: core.MeshArrays, face: int, point, size: float) -> dict:
+    """The base point of a stored decal: its face while the point still lies on it,
+    else the nearest surface point to the point."""
+    polygon = face_polygon(arrays, face)
+    if polygon is not None and decal_logic.anchor_face_holds(polygon, point, size):
+        return resolve_source(entry, point=point, face=face)
+    return resolve_source(entry, point=point)
+
+
+def source_face_point(source: dict, arrays: core.MeshArrays) -> tuple:
+    """A (face, point) anchor for a resolved source."""
+    positions = np.asarray(arrays.positions, dtype=float)
+    face = int(source.get("face", -1))
+    if source.get("kind") == "vertex" or ("vertex" in source and "point" not in source):
+        v = int(source["vertex"])
+        point = positions[v]
+        if face < 0:
+            hits = np.flatnonzero(arrays.corner_vertices == v)
+            face = int(np.searchsorted(arrays.face_offsets, hits[0], side="right") - 1) if len(hits) else -1
+        return face, point
+    if "edge" in source:
+        a, b, t = source["edge"]
+        return face, (1.0 - t) * positions[a] + t * positions[b]
+    return face, np.asarray(source["point"], dtype=float)

@@ -1,0 +1,203 @@
+"""One shader node group per decal of the stack, chained over each material of the
+object in stacking order (the last decal on top).
+
+Group "DGPC Decal <uid>": UV Map (the decal's layer) -> Mapping (minus its tile's
+offset) -> Image Texture (CLIP: transparent outside [0, 1]) -> Principled, mixed
+over the group's input shader by the image's alpha times the opacity. The same
+nodes as material.py's script set-up, behind one group: easy to find and remove.
+Mesh-decal objects get a material of their own (decal_object_material).
+"""
+
+import bpy
+
+GROUP_PREFIX = "DGPC Decal "
+NODE_PREFIX = "DGPC Decal "
+
+
+def group_name(uid: str) -> str:
+    return GROUP_PREFIX + uid
+
+
+def _new_socket(group, name, in_out):
+    if hasattr(group, "interface"):  # Blender 4.0+
+        group.interface.new_socket(name=name, in_out=in_out, socket_type="NodeSocketShader")
+    elif in_out == "INPUT":
+        group.inputs.new("NodeSocketShader", name)
+    else:
+        group.outputs.new("NodeSocketShader", name)
+
+
+def ensure_group(decal):
+    """The decal's node group, made or updated to its image, layer, tile and opacity."""
+    name = group_name(decal.uid)
+    group = bpy.data.node_groups.get(name)
+    if group is None:
+        group = bpy.data.node_groups.new(name, "ShaderNodeTree")
+        _new_socket(group, "Shader", "INPUT")
+        _new_socket(group, "Shader", "OUTPUT")
+        nodes, links = group.nodes, group.links
+        gin = nodes.new("NodeGroupInput")
+        gout = nodes.new("NodeGroupOutput")
+        uv = nodes.new("ShaderNodeUVMap")
+        uv.name = "UV"
+        mapping = nodes.new("ShaderNodeMapping")
+        mapping.name = "Tile"
+        mapping.vector_type = "POINT"
+        tex = nodes.new("ShaderNodeTexImage")
+        tex.name = "Image"
+        tex.extension = "CLIP"
+        shader = nodes.new("ShaderNodeBsdfPrincipled")
+        shader.name = "Shader"
+        opacity = nodes.new("ShaderNodeMath")
+        opacity.name = "Opacity"
+        opacity.operation = "MULTIPLY"
+        mix = nodes.new("ShaderNodeMixShader")
+        mix.name = "Mix"
+        links.new(uv.outputs["UV"], mapping.inputs["Vector"])
+        links.new(mapping.outputs["Vector"], tex.inputs["Vector"])
+        links.new(tex.outputs["Color"], shader.inputs["Base Color"])
+        links.new(tex.outputs["Alpha"], opacity.inputs[0])
+        links.new(opacity.outputs[0], mix.inputs[0])
+        links.new(gin.outputs[0], mix.inputs[1])
+        links.new(shader.outputs[0], mix.inputs[2])
+        links.new(mix.outputs[0], gout.inputs[0])
+        for k, node in enumerate((gin, uv, mapping, tex, shader, opacity, mix, gout)):
+            node.location = (-1200 + 220 * k, 0 if k % 2 else -200)
+    nodes = group.nodes
+    nodes["UV"].uv_map = decal.uv_layer
+    nodes["Tile"].inputs["Location"].default_value = (-float(decal.tile), 0.0, 0.0)
+    nodes["Image"].image = decal.image
+    update_opacity(decal)
+    return group
+
+
+def update_opacity(decal):
+    group = bpy.data.node_groups.get(group_name(decal.uid))
+    if group is not None:
+        group.nodes["Opacity"].inputs[1].default_value = 0.0 if decal.hide else decal.opacity
+
+
+def _output_node(tree):
+    outputs = [n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial"]
+    active = [n for n in outputs if n.is_active_output]
+    return (active or outputs or [None])[0]
+
+
+def _is_decal_node(node) -> bool:
+    return node.bl_idname == "ShaderNodeGroup" and node.name.startswith(NODE_PREFIX)
+
+
+def own_materials(obj) -> list:
+    """The object's materials, made its own: a slot without one gets one, a material shared
+    with other objects is copied (they lack the decal layers), a material without nodes gets them."""
+    if not obj.material_slots:
+        obj.data.materials.append(bpy.data.materials.new(f"{obj.name} Base"))
+    materials = []
+    for slot in obj.material_slots:
+        mat = slot.material
+        if mat is None:
+            mat = slot.material = bpy.data.materials.new(f"{obj.name} Base")
+        elif mat.users > 1 and not any(_is_decal_node(n) for n in (mat.node_tree.nodes if mat.node_tree else ())):
+            mat = slot.material = mat.copy()
+        if mat.node_tree is None:
+            colour = tuple(mat.diffuse_color)
+            mat.use_nodes = True
+            principled = next((n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"), None)
+            if principled is not None:
+                principled.inputs["Base Color"].default_value = colour
+        if mat not in materials:
+            materials.append(mat)
+    return materials
+
+
+def _base_socket(tree, output):
+    """What the decal chain sits on: the surface input's source below every decal node."""
+    link = output.inputs["Surface"].links[0] if output.inputs["Surface"].is_linked else None
+    while link is not None and _is_decal_node(link.from_node):
+        node = link.from_node
+        link = node.inputs[0].links[0] if node.inputs[0].is_linked else None
+    return link.from_socket if link is not None else None
+
+
+def restack(obj, decals) -> None:
+    """Chain the layer decals' groups over every material of `obj`, in list order, and
+    drop group nodes of decals that are gone or live in mesh-decal objects."""
+    wanted = [d for d in decals if d.kind == "LAYER"]
+    if not wanted and not any(slot.material and slot.material.node_tree and
+                              any(_is_decal_node(n) for n in slot.material.node_tree.nodes)
+                              for slot in obj.material_slots):
+        return
+    for mat in own_materials(obj):
+        tree = mat.node_tree
+        output = _output_node(tree) or tree.nodes.new("ShaderNodeOutputMaterial")
+        below = _base_socket(tree, output)
+        keep = {NODE_PREFIX + d.uid for d in wanted}
+        for node in [n for n in tree.nodes if _is_decal_node(n) and n.name not in keep]:
+            tree.nodes.remove(node)
+        x, y = output.location
+        for k, decal in enumerate(wanted):
+            node = tree.nodes.get(NODE_PREFIX + decal.uid)
+            if node is None:
+                node = tree.nodes.new("ShaderNodeGroup")
+                node.name = NODE_PREFIX + decal.uid
+            node.node_tree = ensure_group(decal)
+            node.label = decal.name
+            node.location = (x - 200 * (len(wanted) - k), y - 250)
+            for link in list(node.inputs[0].links):
+                tree.links.remove(link)
+            if below is not None:
+                tree.links.new(below, node.inputs[0])
+            below = node.outputs[0]
+        if below is not None:
+            tree.links.new(below, output.inputs["Surface"])
+
+
+def remove_group(uid: str) -> None:
+    group = bpy.data.node_groups.get(group_name(uid))
+    if group is not None:
+        bpy.data.node_groups.remove(group)
+
+
+def decal_object_material(decal, uv_layer: str):
+    """The material of a mesh-decal object: the image through its own UVs, transparent
+    where the image is (alpha x opacity), over nothing."""
+    name = f"DGPC {decal.name}"
+    mat = decal.decal_object.data.materials[0] if decal.decal_object and decal.decal_object.data.materials else None
+    if mat is None:
+        mat = bpy.data.materials.new(name)
+        mat.use_nodes = True
+    tree = mat.node_tree
+    for node in list(tree.nodes):
+        tree.nodes.remove(node)
+    output = tree.nodes.new("ShaderNodeOutputMaterial")
+    uv = tree.nodes.new("ShaderNodeUVMap")
+    uv.uv_map = uv_layer
+    tex = tree.nodes.new("ShaderNodeTexImage")
+    tex.name = "Image"
+    tex.image = decal.image
+    tex.extension = "CLIP"
+    shader = tree.nodes.new("ShaderNodeBsdfPrincipled")
+    clear = tree.nodes.new("ShaderNodeBsdfTransparent")
+    opacity = tree.nodes.new("ShaderNodeMath")
+    opacity.name = "Opacity"
+    opacity.operation = "MULTIPLY"
+    opacity.inputs[1].default_value = decal.opacity
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    links = tree.links
+    links.new(uv.outputs["UV"], tex.inputs["Vector"])
+    links.new(tex.outputs["Color"], shader.inputs["Base Color"])
+    links.new(tex.outputs["Alpha"], opacity.inputs[0])
+    links.new(opacity.outputs[0], mix.inputs[0])
+    links.new(clear.outputs[0], mix.inputs[1])
+    links.new(shader.outputs[0], mix.inputs[2])
+    links.new(mix.outputs[0], output.inputs["Surface"])
+    for k, node in enumerate((uv, tex, opacity, shader, clear, mix, output)):
+        node.location = (-1200 + 200 * k, 0 if k % 2 else -200)
+    # EEVEE: see through where the image is transparent (Cycles needs nothing).
+    if hasattr(mat, "surface_render_method"):  # Blender 4.2+
+        mat.surface_render_method = "DITHERED"
+    elif hasattr(mat, "blend_method"):
+        mat.blend_method = "HASHED"
+    if hasattr(mat, "shadow_method"):
+        mat.shadow_method = "NONE"
+    return mat

@@ -1,0 +1,529 @@
+"""The decal stack on a Blender object: stamp, place, remove, re-apply, extract.
+
+Every decal is recorded in obj.dgpc.decals. A decal named by a UV layer (the
+scripts' contract) owns that layer alone; the others share add-on layers
+("DGPC Decals N"), each in its own UV tile, or become mesh-decal objects when
+every layer the add-on may make already has something where they go. Mesh data
+is written in Object Mode only, after everything that can fail has succeeded.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from dataclasses import dataclass, field, replace
+
+import bpy
+import numpy as np
+from mathutils import Matrix, Vector
+
+from . import bl_mesh, core, decal_compute, decal_logic, decal_material, stamping
+
+CACHE = stamping.CACHE  # one native mesh per Blender mesh, shared with the scripts' path
+OUTSIDE = np.array(core.OUTSIDE_UV, dtype=np.float32)
+LIFT = 2e-3  # mesh-decal objects: offset along the normals, relative to the decal's size
+
+# Modifiers that only deform or add nothing the stamp would see differently are
+# still modifiers: any enabled one means the decal is computed on the cage.
+
+
+@dataclass
+class Report:
+    covered_faces: int = 0
+    max_abs_sigma: float = 0.0
+    warnings: list = field(default_factory=list)
+    infos: list = field(default_factory=list)
+
+    def message(self, decal) -> str:
+        where = (f"layer '{decal.uv_layer}'" + (f", tile {decal.tile}" if not decal.user_layer else "")
+                 if decal.kind == "LAYER" else f"mesh-decal object '{decal.decal_object.name}'")
+        return (f"{decal.name}: {self.covered_faces} faces, {decal_logic.stretch_words(self.max_abs_sigma)} "
+                f"({where})")
+
+
+# === Object mode and arrays
+
+
+@contextlib.contextmanager
+def object_mode(obj):
+    """Object Mode for reads and writes; the mode the user was in afterwards."""
+    mode = obj.mode
+    if mode != "OBJECT":
+        bpy.ops.object.mode_set(mode="OBJECT")
+    try:
+        yield
+    finally:
+        if mode != "OBJECT" and obj.mode != mode:
+            bpy.ops.object.mode_set(mode=mode)
+
+
+@dataclass
+class WorldMesh:
+    """The object's mesh arrays in world space (the stamp's cage) and its transform."""
+    local: core.MeshArrays
+    world: core.MeshArrays
+    matrix: Matrix
+    mirror: bool
+    key: int
+
+    def to_world(self, point) -> np.ndarray:
+        return np.array(self.matrix @ Vector(tuple(point)), dtype=float)
+
+    def to_local(self, point) -> np.ndarray:
+        return np.array(self.matrix.inverted_safe() @ Vector(tuple(point)), dtype=float)
+
+    def dir_to_world(self, d) -> np.ndarray:
+        return np.array(self.matrix.to_3x3() @ Vector(tuple(d)), dtype=float)
+
+    def dir_to_local(self, d) -> np.ndarray:
+        return np.array(self.matrix.to_3x3().inverted_safe() @ Vector(tuple(d)), dtype=float)
+
+    def entry(self):
+        return CACHE.get(self.world, False, self.key)
+
+
+def world_mesh(obj) -> WorldMesh:
+    mesh = obj.data
+    if len(mesh.polygons) == 0:
+        raise ValueError(f"mesh '{mesh.name}' is empty: it has no faces")
+    local = bl_mesh.read_arrays(mesh, known=CACHE.known_arrays(mesh.as_pointer()))
+    matrix = obj.matrix_world.copy()
+    linear = np.array(matrix.to_3x3(), dtype=np.float64)
+    world = local
+    if matrix != Matrix.Identity(4):
+        positions = local.positions.astype(np.float64) @ linear.T + np.array(matrix.translation, dtype=np.float64)
+        world = replace(local, positions=positions)
+    return WorldMesh(local, world, matrix, bool(np.linalg.det(linear) < 0), mesh.as_pointer())
+
+
+def geometry_warnings(obj) -> list:
+    """What a user should know before the stamp: a shared mesh, modifiers."""
+    warnings = []
+    users = obj.data.users - (1 if obj.data.use_fake_user else 0)
+    if users > 1:
+        warnings.append(f"mesh '{obj.data.name}' is shared by {users} objects: the decal shows on all of them "
+                        "(turn on Make Single User to give this object its own)")
+    mods = [m for m in obj.modifiers if m.show_viewport]
+    if mods:
+        names = ", ".join(m.name for m in mods)
+        warnings.append(f"the decal is computed on the mesh without its modifiers ({names}); "
+                        "the stretch describes that cage, not the result you see")
+    return warnings
+
+
+def selected_vertex(obj, base: str):
+    """The base vertex for 'VERTEX' (and 'AUTO' in Edit Mode): the active vertex, else the
+    only selected one. Raises ValueError when the choice is not clear; None for AUTO without one."""
+    if obj.mode == "EDIT":
+        import bmesh
+
+        bm = bmesh.from_edit_mesh(obj.data)
+        active = bm.select_history.active
+        if isinstance(active, bmesh.types.BMVert):
+            return active.index
+        selected = [v.index for v in bm.verts if v.select]
+    else:
+        selected = list(bl_mesh.selected_vertices(obj.data))
+    if len(selected) == 1:
+        return int(selected[0])
+    if base == "AUTO":
+        return None
+    if not selected:
+        raise ValueError("Base 'Selected Vertex': no vertex is selected; select one in Edit Mode, "
+                         "or use the 3D Cursor")
+    raise ValueError(f"Base 'Selected Vertex': {len(selected)} vertices are selected and none is active; "
+                     "select one vertex in Edit Mode, or use the 3D Cursor")
+
+
+# === UV layer I/O
+
+
+def read_uv(mesh, name: str) -> np.ndarray | None:
+    layer = mesh.uv_layers.get(name)
+    if layer is None:
+        return None
+    out = np.empty(len(mesh.loops) * 2, dtype=np.float32)
+    attr = mesh.attributes.get(name)
+    if attr is not None and attr.data_type == "FLOAT2":
+        attr.data.foreach_get("vector", out)
+    else:
+        layer.data.foreach_get("uv", out)
+    return out.reshape(-1, 2)
+
+
+def occupied_faces(uv: np.ndarray, face_offsets: np.ndarray) -> np.ndarray:
+    first = uv[face_offsets[:-1]]
+    return ~((first[:, 0] == OUTSIDE[0]) & (first[:, 1] == OUTSIDE[1]))
+
+
+def _decal_faces_on_layer(uv, face_offsets, decal) -> np.ndarray:
+    """Faces of `decal` on its shared layer: their u lies in its tile's span."""
+    first = uv[face_offsets[:-1]]
+    lo = decal.tile + min(decal.extent[0], 0.0) - 0.5 * decal_logic.TILE_GAP
+    hi = decal.tile + max(decal.extent[1], 1.0) + 0.5 * decal_logic.TILE_GAP
+    return occupied_faces(uv, face_offsets) & (first[:, 0] >= lo) & (first[:, 0] <= hi)
+
+
+def _face_corners(face_offsets, faces) -> np.ndarray:
+    sizes = np.diff(face_offsets)[faces]
+    starts = face_offsets[:-1][faces]
+    if len(faces) == 0:
+        return np.zeros(0, dtype=np.int64)
+    return np.repeat(starts - np.cumsum(sizes) + sizes, sizes) + np.arange(int(sizes.sum()))
+
+
+def addon_layers(mesh) -> list:
+    names = [l.name for l in mesh.uv_layers if decal_logic.is_addon_layer(l.name)]
+    return sorted(names, key=lambda n: int(n.rsplit(" ", 1)[1]))
+
+
+def colour_name(decal) -> str:
+    return f"{decal.uv_layer}_distortion" if decal.user_layer else f"DGPC {decal.uid}_distortion"
+
+
+def _remove_attribute(mesh, name):
+    attr = mesh.attributes.get(name)
+    if attr is not None:
+        mesh.attributes.remove(attr)
+
+
+# === Records
+
+
+def new_record(obj, name: str | None = None):
+    settings = obj.dgpc
+    decal = settings.decals.add()
+    decal.uid = f"{obj.name}.{settings.next_uid}"
+    decal.name = name or f"Decal {settings.next_uid}"
+    settings.next_uid += 1
+    settings.active_index = len(settings.decals) - 1
+    return decal
+
+
+def index_of(obj, decal) -> int:
+    for k, d in enumerate(obj.dgpc.decals):
+        if d.uid == decal.uid:
+            return k
+    raise ValueError(f"decal '{decal.name}' is not on '{obj.name}'")
+
+
+def shape_of(decal, wm: WorldMesh) -> decal_compute.DecalShape:
+    up = wm.dir_to_world(decal.up)
+    return decal_compute.DecalShape(size=decal.size, aspect=decal.aspect, rotation=decal.rotation,
+                                    up=tuple(up) if np.linalg.norm(up) > 0 else None, margin=decal.margin,
+                                    eps=decal.eps, mirror=wm.mirror)
+
+
+def anchor_source(decal, wm: WorldMesh, entry) -> dict:
+    return decal_compute.anchor_source(entry, wm.world, decal.anchor_face, wm.to_world(decal.anchor_point),
+                                       decal.size)
+
+
+# === Placing one decal
+
+
+def unplace(obj, decal, wm: WorldMesh | None = None, keep_user_layer: bool = False) -> None:
+    """Take the decal's UVs, colours and mesh-decal object off (its record and node group
+    stay). `keep_user_layer`: a named layer stays, to be written over at once."""
+    mesh = obj.data
+    if decal.kind == "OBJECT":
+        other = decal.decal_object
+        if other is not None:
+            data, mats = other.data, list(other.data.materials)
+            bpy.data.objects.remove(other)
+            if data.users == 0:
+                bpy.data.meshes.remove(data)
+            for m in mats:
+                if m is not None and m.users == 0:
+                    bpy.data.materials.remove(m)
+        decal.decal_object = None
+        return
+    _remove_attribute(mesh, colour_name(decal))
+    if not decal.uv_layer or mesh.uv_layers.get(decal.uv_layer) is None:
+        return
+    if decal.user_layer:
+        if keep_user_layer:
+            return
+        for name in (decal.uv_layer, *stamping.attribute_names(decal.uv_layer)[1:]):
+            if name == decal.uv_layer:
+                mesh.uv_layers.remove(mesh.uv_layers[name])
+            else:
+                _remove_attribute(mesh, name)
+        return
+    wm = wm or world_mesh(obj)
+    uv = read_uv(mesh, decal.uv_layer)
+    faces = np.flatnonzero(_decal_faces_on_layer(uv, wm.local.face_offsets, decal))
+    uv[_face_corners(wm.local.face_offsets, faces)] = OUTSIDE
+    if not occupied_faces(uv, wm.local.face_offsets).any():
+        mesh.uv_layers.remove(mesh.uv_layers[decal.uv_layer])
+    else:
+        bl_mesh.write_uv(mesh, decal.uv_layer, uv)
+
+
+def _colours(patch, n_corners) -> np.ndarray:
+    colours = core.filled_rows(n_corners, core.NEUTRAL)
+    inside = np.ones(len(patch.faces), dtype=bool)
+    face_colours = core.distortion_colors(patch.sigma, patch.folded, inside)
+    colours[patch.corners] = core.repeat_per_corner(face_colours, patch.face_sizes)
+    return colours
+
+
+def _write_layer(obj, decal, patch, wm: WorldMesh, occupied_by_layer: dict, make_active: bool) -> bool:
+    """Write the patch into a UV layer: the named one, or a shared one with room. False
+    when no layer has room (the caller makes a mesh-decal object)."""
+    mesh = obj.data
+    n_corners = len(wm.local.corner_vertices)
+    if decal.user_layer:
+        names = stamping.attribute_names(decal.uv_layer)
+        uv = core.filled_rows(n_corners, core.OUTSIDE_UV)
+        uv[patch.corners] = patch.uv
+        bl_mesh.write_uv(mesh, decal.uv_layer, uv, make_active=make_active)
+        distance = np.full(len(wm.local.positions), core.UNREACHED_DISTANCE, dtype=np.float32)
+        angle = np.zeros(len(wm.local.positions), dtype=np.float32)
+        distance[patch.polar_vertices] = patch.polar_distance
+        angle[patch.polar_vertices] = patch.polar_angle
+        bl_mesh.write_point_floats(mesh, names[1], distance)
+        bl_mesh.write_point_floats(mesh, names[2], angle)
+        decal.tile, decal.extent = 0, patch.extent
+        return True
+    layers = addon_layers(mesh)
+    n_user = len(mesh.uv_layers) - len(layers)
+    occupied = []
+    for name in layers:
+        if name not in occupied_by_layer:
+            uv = read_uv(mesh, name)
+            occupied_by_layer[name] = (uv, occupied_faces(uv, wm.local.face_offsets))
+        occupied.append(occupied_by_layer[name][1])
+    k = decal_logic.choose_layer(occupied, patch.faces, max(decal_logic.addon_layer_budget(n_user), len(layers)))
+    if k is None:
+        return False
+    if k < len(layers):
+        name = layers[k]
+        uv, taken = occupied_by_layer[name]
+    else:
+        used = set(layers)
+        name = next(decal_logic.layer_name(j) for j in range(64) if decal_logic.layer_name(j) not in used)
+        if name in mesh.attributes:
+            raise ValueError(f"'{name}' is already a non-UV attribute of the mesh; rename it to stamp decals")
+        uv = core.filled_rows(n_corners, core.OUTSIDE_UV)
+        taken = np.zeros(len(wm.local.face_offsets) - 1, dtype=bool)
+    others = [d for d in obj.dgpc.decals if d.kind == "LAYER" and d.uv_layer == name and d.uid != decal.uid
+              and not d.user_layer]
+    tile = decal_logic.allocate_tile([(d.tile, d.extent[0], d.extent[1]) for d in others], patch.extent)
+    uv[patch.corners] = patch.uv + np.array([tile, 0.0], dtype=np.float32)
+    bl_mesh.write_uv(mesh, name, uv)
+    taken = taken.copy()
+    taken[patch.faces] = True
+    occupied_by_layer[name] = (uv, taken)
+    decal.uv_layer, decal.tile, decal.extent = name, tile, patch.extent
+    return True
+
+
+def _vertex_normals(positions, face_offsets, corner_vertices) -> np.ndarray:
+    """Area-weighted vertex normals (Newell's vector area per face)."""
+    sizes = np.diff(face_offsets)
+    p = positions[corner_vertices]
+    nxt_index = np.arange(len(corner_vertices)) + 1
+    ends = face_offsets[1:] - 1
+    nxt_index[ends] = face_offsets[:-1]
+    q = p[nxt_index]
+    cross = np.cross(p, q)
+    face_area = np.add.reduceat(cross, face_offsets[:-1], axis=0) * 0.5
+    normals = np.zeros_like(positions)
+    np.add.at(normals, corner_vertices, np.repeat(face_area, sizes, axis=0))
+    return normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-30)
+
+
+def _make_decal_object(obj, decal, patch, wm: WorldMesh):
+    """A conforming mesh-decal object: the covered faces lifted along their normals,
+    with their own UVs and material, parented to the target."""
+    corner_vertices = wm.world.corner_vertices[patch.corners]
+    used, remap = np.unique(corner_vertices, return_inverse=True)
+    offsets = np.concatenate(([0], np.cumsum(patch.face_sizes))).astype(np.int32)
+    positions = np.asarray(wm.world.positions, dtype=float)[used]
+    normals = _vertex_normals(positions, offsets, remap.astype(np.int64))
+    if np.dot(normals.sum(axis=0), patch.normal) < 0:
+        normals = -normals
+    positions = positions + LIFT * decal.size * normals
+    inverse = np.array(wm.matrix.inverted_safe(), dtype=float)
+    local = positions @ inverse[:3, :3].T + inverse[:3, 3]
+    mesh = bpy.data.meshes.new(f"{decal.name} (decal)")
+    mesh.vertices.add(len(local))
+    mesh.vertices.foreach_set("co", local.astype(np.float32).ravel())
+    mesh.loops.add(len(remap))
+    mesh.loops.foreach_set("vertex_index", remap.astype(np.int32))
+    mesh.polygons.add(len(patch.faces))
+    mesh.polygons.foreach_set("loop_start", offsets[:-1])
+    with contextlib.suppress(AttributeError, TypeError, RuntimeError):
+        mesh.polygons.foreach_set("loop_total", np.diff(offsets).astype(np.int32))  # Blender 3.x needs it
+    mesh.update(calc_edges=True)
+    layer = mesh.uv_layers.new(name="UVMap")
+    layer.data.foreach_set("uv", np.ascontiguousarray(patch.uv, dtype=np.float32).ravel())
+    decal_obj = bpy.data.objects.new(f"{decal.name} (decal)", mesh)
+    for collection in obj.users_collection:
+        collection.objects.link(decal_obj)
+    decal_obj.parent = obj
+    decal_obj.matrix_parent_inverse = Matrix.Identity(4)
+    decal_obj["dgpc_decal_of"] = obj.name
+    decal_obj.hide_viewport = decal_obj.hide_render = decal.hide
+    decal.decal_object = decal_obj
+    mesh.materials.append(decal_material.decal_object_material(decal, "UVMap"))
+    decal.kind, decal.uv_layer, decal.tile = "OBJECT", "", 0
+
+
+def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_layer: dict | None = None,
+          make_active: bool = False, force_object: bool = False, before_write=None) -> Report:
+    """Compute the decal at its anchor (or at `source`) and write it where it fits.
+    The record's anchor, extent and layer follow. `before_write` runs once the
+    computation has succeeded, before anything is written."""
+    entry = wm.entry()
+    if source is None:
+        source = anchor_source(decal, wm, entry)
+    patch = decal_compute.compute_patch(entry, source, shape_of(decal, wm), with_sigma=True)
+    if len(patch.faces) == 0 and not decal.user_layer:
+        raise ValueError(f"decal '{decal.name}' covers no face there")
+    if decal.user_layer:  # refused names are refused before anything is written
+        names = stamping.attribute_names(decal.uv_layer)
+        bl_mesh.check_names(obj.data, decal.uv_layer, names[0] if decal.write_colors else None, names[1:])
+    if before_write is not None:
+        before_write()
+    face, point = decal_compute.source_face_point(patch.source, wm.world)
+    if face < 0:
+        face = int(source.get("face", -1))
+    decal.anchor_face, decal.anchor_point = face, tuple(wm.to_local(point))
+    decal.stretch = patch.max_abs_sigma
+    mesh = obj.data
+    occupied_by_layer = {} if occupied_by_layer is None else occupied_by_layer
+    if force_object or decal.kind == "OBJECT" and not decal.user_layer:
+        _make_decal_object(obj, decal, patch, wm)
+    else:
+        decal.kind = "LAYER"
+        if not _write_layer(obj, decal, patch, wm, occupied_by_layer, make_active):
+            _make_decal_object(obj, decal, patch, wm)
+    if decal.kind == "LAYER":
+        if decal.write_colors:
+            name = colour_name(decal)
+            bl_mesh.write_corner_colors(mesh, name, _colours(patch, len(wm.local.corner_vertices)))
+        else:
+            _remove_attribute(mesh, colour_name(decal))  # a stale colour of this decal
+    mesh.update()
+    report = Report(len(patch.faces), patch.max_abs_sigma)
+    if patch.folded.any():
+        report.warnings.append(f"{int(patch.folded.sum())} faces fold over inside the decal (shown black)")
+    defects = core.describe_defects(entry.mesh.defects)
+    if defects:
+        report.warnings.append(defects)
+    return report
+
+
+# === Stack operations
+
+
+def finish(obj) -> None:
+    """Chain the groups over the object's materials in stacking order."""
+    decal_material.restack(obj, obj.dgpc.decals)
+
+
+def remove(obj, index: int) -> str:
+    decals = obj.dgpc.decals
+    if not 0 <= index < len(decals):
+        raise ValueError(f"no decal {index} on '{obj.name}' ({len(decals)} decals)")
+    decal = decals[index]
+    name, uid = decal.name, decal.uid
+    with object_mode(obj):
+        unplace(obj, decal)
+        obj.data.update()
+    decals.remove(index)
+    finish(obj)
+    decal_material.remove_group(uid)
+    obj.dgpc.active_index = min(obj.dgpc.active_index, len(decals) - 1)
+    return name
+
+
+def move(obj, index: int, direction: str) -> int:
+    decals = obj.dgpc.decals
+    if not 0 <= index < len(decals):
+        raise ValueError(f"no decal {index} on '{obj.name}' ({len(decals)} decals)")
+    target = index + (1 if direction == "UP" else -1)  # up the stack = later in the list = on top
+    if not 0 <= target < len(decals):
+        return index
+    decals.move(index, target)
+    obj.dgpc.active_index = target
+    finish(obj)
+    return target
+
+
+def reapply(obj) -> list:
+    """Recompute every decal at its anchor, in stacking order (after the mesh was edited)."""
+    reports = []
+    with object_mode(obj):
+        wm = world_mesh(obj)
+        mesh = obj.data
+        for decal in obj.dgpc.decals:
+            if decal.kind == "OBJECT" or decal.user_layer:
+                unplace(obj, decal, wm, keep_user_layer=True)
+            else:
+                _remove_attribute(mesh, colour_name(decal))
+        for name in addon_layers(mesh):  # every shared layer is made again, in stacking order
+            mesh.uv_layers.remove(mesh.uv_layers[name])
+        occupied = {}
+        for decal in obj.dgpc.decals:  # mesh-decal objects stay objects
+            reports.append(place(obj, decal, wm, occupied_by_layer=occupied))
+    finish(obj)
+    return reports
+
+
+def extract(obj, index: int) -> Report:
+    decals = obj.dgpc.decals
+    if not 0 <= index < len(decals):
+        raise ValueError(f"no decal {index} on '{obj.name}' ({len(decals)} decals)")
+    decal = decals[index]
+    with object_mode(obj):
+        wm = world_mesh(obj)
+        unplace(obj, decal, wm)
+        decal.user_layer = False
+        report = place(obj, decal, wm, force_object=True)
+    finish(obj)
+    return report
+
+
+def stamp(obj, decal_settings: dict, where: dict, make_active: bool = False, edit=None):
+    """A new decal (or `edit`, an existing record, moved) at `where` ({'point': world}
+    or {'vertex': k}). Returns (decal, report)."""
+    with object_mode(obj):
+        wm = world_mesh(obj)
+        entry = wm.entry()
+        source = decal_compute.resolve_source(entry, **where)
+        uv_layer = decal_settings.get("uv_layer") or ""
+        if edit is None and uv_layer:
+            # The scripts' contract: that layer holds one decal; stamping it again replaces it.
+            edit = next((d for d in obj.dgpc.decals if d.user_layer and d.uv_layer == uv_layer), None)
+        decal = edit
+        created = decal is None
+        saved = {}
+        if created:
+            decal = new_record(obj, decal_settings.get("name"))
+        else:
+            saved = {key: getattr(decal, key) for key in decal_settings if key not in ("uv_layer", "name")}
+            saved = {k: (tuple(v) if hasattr(v, "__len__") and not isinstance(v, str) else v) for k, v in saved.items()}
+        old = edit
+        try:
+            for key, value in decal_settings.items():
+                if key in ("uv_layer", "name"):
+                    continue
+                setattr(decal, key, value)
+            if uv_layer:
+                decal.user_layer, decal.uv_layer, decal.kind = True, uv_layer, "LAYER"
+            elif created:
+                decal.user_layer = False
+            moved = (lambda: unplace(obj, old, wm, keep_user_layer=True)) if old is not None else None
+            report = place(obj, decal, wm, source=source, make_active=make_active, before_write=moved)
+        except Exception:
+            if created:
+                obj.dgpc.decals.remove(len(obj.dgpc.decals) - 1)
+                obj.dgpc.active_index = len(obj.dgpc.decals) - 1
+            else:
+                for key, value in saved.items():
+                    setattr(decal, key, value)
+            raise
+    finish(obj)
+    return decal, report

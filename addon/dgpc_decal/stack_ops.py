@@ -1,0 +1,122 @@
+"""Operators on the decal stack of the active object: remove, move, re-apply, extract."""
+
+import bpy
+from bpy.props import EnumProperty, IntProperty
+
+
+def _target(context):
+    obj = context.active_object
+    name = obj.get("dgpc_decal_of") if obj is not None else None
+    if isinstance(name, str) and name in bpy.data.objects:  # a mesh-decal object: its target
+        obj = bpy.data.objects[name]
+    if obj is None or obj.type != "MESH":
+        raise ValueError("no active mesh object")
+    return obj
+
+
+class _StackOperator:
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type == "MESH"
+
+    def execute(self, context):
+        try:
+            return self.run(context, _target(context))
+        except (ValueError, ImportError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        except Exception as error:  # noqa: BLE001 - a report, not a traceback
+            self.report({"ERROR"}, f"dgpc: unexpected error: {type(error).__name__}: {error}")
+            return {"CANCELLED"}
+
+
+class DGPC_OT_remove_decal(_StackOperator, bpy.types.Operator):
+    """Remove the decal: its UVs, colours, nodes, or its mesh-decal object"""
+
+    bl_idname = "dgpc.remove_decal"
+    bl_label = "Remove Decal"
+    index: IntProperty(name="Index", default=-1, description="Decal in the stack (-1: the active one)")
+
+    def run(self, context, obj):
+        from . import stack
+
+        index = obj.dgpc.active_index if self.index < 0 else self.index
+        name = stack.remove(obj, index)
+        self.report({"INFO"}, f"removed decal '{name}'")
+        return {"FINISHED"}
+
+
+class DGPC_OT_move_decal(_StackOperator, bpy.types.Operator):
+    """Move the decal up (on top of more decals) or down the stack"""
+
+    bl_idname = "dgpc.move_decal"
+    bl_label = "Move Decal"
+    index: IntProperty(name="Index", default=-1, description="Decal in the stack (-1: the active one)")
+    direction: EnumProperty(name="Direction", items=[("UP", "Up", "Towards the top of the stack"),
+                                                     ("DOWN", "Down", "Towards the bottom")], default="UP")
+
+    def run(self, context, obj):
+        from . import stack
+
+        index = obj.dgpc.active_index if self.index < 0 else self.index
+        stack.move(obj, index, self.direction)
+        return {"FINISHED"}
+
+
+class DGPC_OT_reapply_decals(_StackOperator, bpy.types.Operator):
+    """Compute every decal of the object again at its anchor, after the mesh was edited"""
+
+    bl_idname = "dgpc.reapply_decals"
+    bl_label = "Re-apply Decals"
+
+    def run(self, context, obj):
+        from . import decal_logic, stack
+
+        if not obj.dgpc.decals:
+            self.report({"INFO"}, f"'{obj.name}' has no decals")
+            return {"CANCELLED"}
+        reports = stack.reapply(obj)
+        for report in reports:
+            for warning in report.warnings:
+                self.report({"WARNING"}, warning)
+        worst = max(r.max_abs_sigma for r in reports)
+        self.report({"INFO"}, f"re-applied {len(reports)} decals; {decal_logic.stretch_words(worst)}")
+        return {"FINISHED"}
+
+
+class DGPC_OT_extract_decal(_StackOperator, bpy.types.Operator):
+    """Make the decal a mesh-decal object: the faces it covers, lifted, with its own UVs and material"""
+
+    bl_idname = "dgpc.extract_decal"
+    bl_label = "Extract as Object"
+    index: IntProperty(name="Index", default=-1, description="Decal in the stack (-1: the active one)")
+
+    def run(self, context, obj):
+        from . import stack
+
+        index = obj.dgpc.active_index if self.index < 0 else self.index
+        report = stack.extract(obj, index)
+        self.report({"INFO"}, report.message(obj.dgpc.decals[index]))
+        return {"FINISHED"}
+
+
+class DGPC_OT_make_single_user(_StackOperator, bpy.types.Operator):
+    """Give the active object its own copy of its shared mesh, so that decals change it alone"""
+
+    bl_idname = "dgpc.make_single_user"
+    bl_label = "Make Single User"
+
+    def run(self, context, obj):
+        if obj.data.users <= 1:
+            self.report({"INFO"}, f"'{obj.name}' already has its own mesh")
+            return {"CANCELLED"}
+        obj.data = obj.data.copy()
+        self.report({"INFO"}, f"'{obj.name}' now has its own mesh '{obj.data.name}'")
+        return {"FINISHED"}
+
+
+CLASSES = (DGPC_OT_remove_decal, DGPC_OT_move_decal, DGPC_OT_reapply_decals, DGPC_OT_extract_decal,
+           DGPC_OT_make_single_user)

@@ -1,0 +1,396 @@
+"""The decal stack in background Blender (3.4, 4.5, 5.2): stamps with images, records,
+reorder, delete, edit, re-apply after a subdivision, many overlapping decals, a render."""
+
+import math
+
+import bpy  # first: the bpy module puts addon_utils on sys.path
+import numpy as np
+import pytest
+from mathutils import Vector
+
+from conftest import corner_uvs, grid_object
+
+
+def stamp(**kwargs):
+    kwargs.setdefault("uv_layer", "")  # the GUI's default: the stack chooses
+    kwargs.setdefault("base", "CURSOR")
+    kwargs.setdefault("show_result", False)
+    return bpy.ops.dgpc.stamp_decal("EXEC_DEFAULT", **kwargs)
+
+
+def solid_image(name, rgba, width=8, height=8):
+    image = bpy.data.images.new(name, width, height, alpha=True)
+    image.pixels.foreach_set(np.tile(np.asarray(rgba, dtype=np.float32), width * height))
+    return image
+
+
+def mesh_bytes(mesh):
+    """Everything a decal could write: positions, corners, every attribute's values."""
+    out = {}
+    for attr in mesh.attributes:
+        n = len(attr.data)
+        width = {"FLOAT": 1, "INT": 1, "BOOLEAN": 1, "FLOAT2": 2, "FLOAT_VECTOR": 3, "FLOAT_COLOR": 4,
+                 "BYTE_COLOR": 4, "INT8": 1, "INT32_2D": 2, "QUATERNION": 4}.get(attr.data_type)
+        key = {"FLOAT": "value", "INT": "value", "BOOLEAN": "value", "INT8": "value", "FLOAT2": "vector",
+               "INT32_2D": "value", "FLOAT_VECTOR": "vector", "FLOAT_COLOR": "color", "BYTE_COLOR": "color",
+               "QUATERNION": "value"}.get(attr.data_type)
+        if width is None:
+            continue
+        dtype = np.int32 if attr.data_type in ("INT", "INT32_2D", "INT8") else (
+            bool if attr.data_type == "BOOLEAN" else np.float32)
+        values = np.empty(n * width, dtype=dtype)
+        attr.data.foreach_get(key, values)
+        out[attr.name] = values.tobytes()
+    out["uv layers"] = tuple(l.name for l in mesh.uv_layers)
+    return out
+
+
+def decal_names(obj):
+    return [d.name for d in obj.dgpc.decals]
+
+
+# === Image and material
+
+
+def test_stamp_with_an_image_records_the_decal_and_its_material(scene):
+    obj = grid_object(n=8, h=0.25)
+    image = solid_image("Logo", (1, 0, 0, 1), 16, 8)  # 2:1
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=1.0, image="Logo") == {"FINISHED"}
+    decals = obj.dgpc.decals
+    assert len(decals) == 1 and obj.dgpc.active_index == 0
+    decal = decals[0]
+    assert decal.image == image and decal.kind == "LAYER" and decal.uv_layer == "DGPC Decals 1"
+    assert decal.aspect == pytest.approx(2.0) and decal.size == pytest.approx(1.0)
+    assert decal.anchor_face >= 0 and np.allclose(decal.anchor_point, (1.0, 1.0, 0.0))
+    # The user's UV maps stay theirs: none here, and the decal layer is not made active for rendering.
+    assert "DGPC Decals 1" in obj.data.uv_layers
+    # The image is 1 x 0.5 on the surface: u over x in [0.5, 1.5], v over y in [0.75, 1.25].
+    uv = corner_uvs(obj.data, "DGPC Decals 1")
+    co = np.array([tuple(obj.data.vertices[l.vertex_index].co) for l in obj.data.loops])
+    covered = ~np.all(uv == -1.0, axis=1)
+    np.testing.assert_allclose(uv[covered, 0] - decal.tile, 0.5 + (co[covered, 0] - 1.0) / 1.0, atol=1e-6)
+    np.testing.assert_allclose(uv[covered, 1], 0.5 + (co[covered, 1] - 1.0) / 0.5, atol=1e-6)
+    # One node group per decal, chained over the object's material.
+    group = bpy.data.node_groups["DGPC Decal " + decal.uid]
+    assert group.nodes["Image"].image == image and group.nodes["Image"].extension == "CLIP"
+    assert group.nodes["UV"].uv_map == "DGPC Decals 1"
+    tree = obj.material_slots[0].material.node_tree
+    output = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    assert output.inputs["Surface"].links[0].from_node.node_tree == group
+
+
+def test_image_from_a_file_and_errors(scene, tmp_path):
+    obj = grid_object(n=4, h=0.5)
+    image = solid_image("Saved", (0, 1, 0, 1))
+    path = str(tmp_path / "green.png")
+    image.filepath_raw = path
+    image.file_format = "PNG"
+    image.save()
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=0.8, filepath=path) == {"FINISHED"}
+    assert obj.dgpc.decals[0].image.filepath == path
+    with pytest.raises(RuntimeError, match="there is no image named 'Nope'"):
+        stamp(size=0.8, image="Nope")
+    with pytest.raises(RuntimeError, match="does not exist"):
+        stamp(size=0.8, filepath=str(tmp_path / "missing.png"))
+    assert len(obj.dgpc.decals) == 1  # refused stamps leave no record
+
+
+def test_named_layer_keeps_the_script_contract_and_is_recorded(scene):
+    obj = grid_object(n=8, h=0.25)
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    for _ in range(2):  # stamping the same named layer again replaces its decal
+        assert stamp(size=1.0, uv_layer="Sticker", write_colors=True) == {"FINISHED"}
+    assert len(obj.dgpc.decals) == 1
+    decal = obj.dgpc.decals[0]
+    assert decal.user_layer and decal.uv_layer == "Sticker" and decal.tile == 0
+    uv = corner_uvs(obj.data, "Sticker")
+    inside = ~np.all(uv == -1.0, axis=1)
+    assert inside.any() and (uv[inside] >= -0.25 - 1e-6).all() and (uv[inside] <= 1.25 + 1e-6).all()  # one face ring
+    for name in ("Sticker_distortion", "Sticker_distance", "Sticker_angle"):
+        assert name in obj.data.attributes
+    # Turning the colours off removes this decal's stale colours.
+    assert stamp(size=1.0, uv_layer="Sticker", write_colors=False) == {"FINISHED"}
+    assert "Sticker_distortion" not in obj.data.attributes
+
+
+def test_stack_decal_colours_off_removes_them(scene):
+    obj = grid_object(n=4, h=0.5)
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=0.8, write_colors=True) == {"FINISHED"}
+    decal = obj.dgpc.decals[0]
+    name = f"DGPC {decal.uid}_distortion"
+    assert name in obj.data.attributes
+    bpy.ops.dgpc.edit_decal("EXEC_DEFAULT", index=0, location=(1.1, 1.0, 0.0))
+    assert name in obj.data.attributes  # an edit keeps the decal's choice
+    obj.dgpc.decals[0].write_colors = False
+    assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}
+    assert name not in obj.data.attributes
+
+
+# === The stack
+
+
+def three_decals(scene, obj):
+    images = [solid_image(n, c) for n, c in (("Red", (1, 0, 0, 1)), ("Green", (0, 1, 0, 1)), ("Blue", (0, 0, 1, 1)))]
+    for k, image in enumerate(images):
+        scene.cursor.location = (0.8 + 0.2 * k, 1.0, 0.0)
+        assert stamp(size=0.6, image=image.name, name=image.name) == {"FINISHED"}
+    return images
+
+
+def chain(obj):
+    """Group nodes from the bottom of the material's chain to its top, by decal name."""
+    tree = obj.material_slots[0].material.node_tree
+    output = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    names, link = [], output.inputs["Surface"].links[0]
+    while link.from_node.bl_idname == "ShaderNodeGroup":
+        names.append(link.from_node.label)
+        link = link.from_node.inputs[0].links[0] if link.from_node.inputs[0].is_linked else None
+        if link is None:
+            break
+    return names[::-1]
+
+
+def test_overlapping_decals_reorder_and_delete(scene):
+    obj = grid_object(n=10, h=0.2)
+    three_decals(scene, obj)
+    assert decal_names(obj) == ["Red", "Green", "Blue"]
+    # They overlap: each on its own layer.
+    assert [d.uv_layer for d in obj.dgpc.decals] == ["DGPC Decals 1", "DGPC Decals 2", "DGPC Decals 3"]
+    assert chain(obj) == ["Red", "Green", "Blue"]  # the last one on top
+    assert bpy.ops.dgpc.move_decal("EXEC_DEFAULT", index=0, direction="UP") == {"FINISHED"}
+    assert decal_names(obj) == ["Green", "Red", "Blue"] and chain(obj) == ["Green", "Red", "Blue"]
+    assert bpy.ops.dgpc.move_decal("EXEC_DEFAULT", index=2, direction="DOWN") == {"FINISHED"}
+    assert decal_names(obj) == ["Green", "Blue", "Red"] and chain(obj) == ["Green", "Blue", "Red"]
+    uid = obj.dgpc.decals[1].uid
+    layer = obj.dgpc.decals[1].uv_layer
+    assert bpy.ops.dgpc.remove_decal("EXEC_DEFAULT", index=1) == {"FINISHED"}
+    assert decal_names(obj) == ["Green", "Red"] and chain(obj) == ["Green", "Red"]
+    assert ("DGPC Decal " + uid) not in bpy.data.node_groups
+    assert layer not in obj.data.uv_layers  # its layer held nothing else
+    with pytest.raises(RuntimeError, match="no decal 5"):
+        bpy.ops.dgpc.remove_decal("EXEC_DEFAULT", index=5)
+
+
+def test_separate_decals_share_a_layer_in_their_own_tiles(scene):
+    obj = grid_object(n=20, h=0.2)  # 4 x 4
+    for x in (0.5, 2.0, 3.5):
+        scene.cursor.location = (x, 2.0, 0.0)
+        assert stamp(size=0.6) == {"FINISHED"}
+    decals = obj.dgpc.decals
+    assert {d.uv_layer for d in decals} == {"DGPC Decals 1"}
+    assert len({d.tile for d in decals}) == 3
+    uv = corner_uvs(obj.data, "DGPC Decals 1")
+    co = np.array([tuple(obj.data.vertices[l.vertex_index].co) for l in obj.data.loops])
+    for decal, x in zip(decals, (0.5, 2.0, 3.5)):
+        mine = np.abs(uv[:, 0] - (decal.tile + 0.5)) < 1.0
+        mine &= ~np.all(uv == -1.0, axis=1)
+        np.testing.assert_allclose(uv[mine, 0] - decal.tile, 0.5 + (co[mine, 0] - x) / 0.6, atol=1e-5)
+    # Removing the middle one clears only its faces.
+    before = uv.copy()
+    assert bpy.ops.dgpc.remove_decal("EXEC_DEFAULT", index=1) == {"FINISHED"}
+    after = corner_uvs(obj.data, "DGPC Decals 1")
+    changed = np.any(after != before, axis=1)
+    assert changed.any() and np.all(after[changed] == -1.0)
+    assert np.all(np.abs(co[changed, 0] - 2.0) < 0.6)
+
+
+def test_edit_moves_one_decal(scene):
+    obj = grid_object(n=10, h=0.2)
+    three_decals(scene, obj)
+    green = obj.dgpc.decals[1]
+    others = [(tuple(d.anchor_point), d.uv_layer) for d in (obj.dgpc.decals[0], obj.dgpc.decals[2])]
+    assert bpy.ops.dgpc.edit_decal("EXEC_DEFAULT", index=1, location=(1.5, 0.5, 0.0), size=0.4) == {"FINISHED"}
+    green = obj.dgpc.decals[1]
+    assert np.allclose(green.anchor_point, (1.5, 0.5, 0.0)) and green.size == pytest.approx(0.4)
+    assert decal_names(obj) == ["Red", "Green", "Blue"]
+    assert [(tuple(d.anchor_point), d.uv_layer) for d in (obj.dgpc.decals[0], obj.dgpc.decals[2])] == others
+    uv = corner_uvs(obj.data, green.uv_layer)
+    co = np.array([tuple(obj.data.vertices[l.vertex_index].co) for l in obj.data.loops])
+    mine = ~np.all(uv == -1.0, axis=1) & (np.abs(uv[:, 0] - green.tile - 0.5) < 1.0)
+    assert mine.any()
+    np.testing.assert_allclose(uv[mine, 0] - green.tile, 0.5 + (co[mine, 0] - 1.5) / 0.4, atol=1e-5)
+
+
+def test_reapply_after_a_subdivision(scene):
+    obj = grid_object(n=4, h=0.5)  # 2 x 2, quads
+    obj.data.vertices[12].co.z = 0.0
+    three_decals(scene, obj)
+    faces_before = [d.anchor_face for d in obj.dgpc.decals]
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="SELECT")
+    bpy.ops.mesh.subdivide(number_cuts=2)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert len(obj.data.polygons) == 16 * 9
+    assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}
+    co = np.array([tuple(obj.data.vertices[l.vertex_index].co) for l in obj.data.loops])
+    for k, decal in enumerate(obj.dgpc.decals):
+        x = 0.8 + 0.2 * k
+        assert np.allclose(decal.anchor_point, (x, 1.0, 0.0), atol=1e-6)  # the same place
+        uv = corner_uvs(obj.data, decal.uv_layer)
+        mine = ~np.all(uv == -1.0, axis=1)
+        assert len(uv) == len(obj.data.loops) and mine.any()
+        np.testing.assert_allclose(uv[mine, 0] - decal.tile, 0.5 + (co[mine, 0] - x) / 0.6, atol=1e-5)
+        np.testing.assert_allclose(uv[mine, 1], 0.5 + (co[mine, 1] - 1.0) / 0.6, atol=1e-5)
+    # The old face indices name other faces now: the anchors moved to the faces holding the points.
+    assert [d.anchor_face for d in obj.dgpc.decals] != faces_before
+
+
+def test_32_overlapping_decals(scene):
+    obj = grid_object(n=12, h=0.25)  # 3 x 3
+    obj.data.uv_layers.new(name="UVMap")  # the user's own map, untouched
+    original = corner_uvs(obj.data, "UVMap").copy()
+    rng = np.random.default_rng(7)
+    for k in range(32):
+        scene.cursor.location = (1.5 + 0.4 * rng.standard_normal(), 1.5 + 0.4 * rng.standard_normal(), 0.0)
+        assert stamp(size=0.7, rotation=0.3 * k) == {"FINISHED"}
+    decals = obj.dgpc.decals
+    assert len(decals) == 32
+    layers = {d.uv_layer for d in decals if d.kind == "LAYER"}
+    # 8 maps minus the user's one minus one kept free: six add-on layers at most.
+    assert len(obj.data.uv_layers) <= 7 and len(layers) == 6
+    objects = [d for d in decals if d.kind == "OBJECT"]
+    assert objects, "the overlapping rest become mesh-decal objects"
+    np.testing.assert_array_equal(corner_uvs(obj.data, "UVMap"), original)
+    assert obj.data.uv_layers.active.name == "UVMap"
+    # On each layer, decals never share a face.
+    offsets = np.array([p.loop_start for p in obj.data.polygons])
+    for name in layers:
+        uv = corner_uvs(obj.data, name)[offsets]
+        on = [d for d in decals if d.uv_layer == name]
+        owners = np.zeros(len(offsets), dtype=int)
+        for d in on:
+            owners += (~np.all(uv == -1.0, axis=1)) & (uv[:, 0] >= d.tile - 5) & (uv[:, 0] <= d.tile + 6) & \
+                (np.abs(uv[:, 0] - d.tile - 0.5) <= max(0.5 - d.extent[0], d.extent[1] - 0.5) + 1e-6)
+        assert owners.max() <= 1
+    # A mesh-decal object: the covered faces, lifted off the surface, parented, with UVs and material.
+    d = objects[0]
+    part = d.decal_object
+    assert part.parent == obj and part.data.uv_layers and part.data.materials[0].node_tree.nodes["Image"]
+    z = np.array([v.co.z for v in part.data.vertices])
+    assert np.all(z > 0) and np.allclose(z, z[0])  # the plane's faces, offset along +z
+    uv = corner_uvs(part.data, "UVMap")
+    assert uv.min() < 0.5 < uv.max()
+    # Re-apply keeps the count, and removing an object decal deletes its object.
+    assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}
+    assert len(obj.dgpc.decals) == 32
+    index = next(k for k, x in enumerate(obj.dgpc.decals) if x.kind == "OBJECT")
+    name = obj.dgpc.decals[index].decal_object.name
+    assert bpy.ops.dgpc.remove_decal("EXEC_DEFAULT", index=index) == {"FINISHED"}
+    assert name not in bpy.data.objects
+
+
+def test_extract_as_object(scene):
+    obj = grid_object(n=8, h=0.25)
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=1.0, image=solid_image("Red", (1, 0, 0, 1)).name) == {"FINISHED"}
+    assert bpy.ops.dgpc.extract_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
+    decal = obj.dgpc.decals[0]
+    assert decal.kind == "OBJECT" and decal.decal_object.parent == obj
+    assert "DGPC Decals 1" not in obj.data.uv_layers
+    assert chain(obj) == []
+
+
+# === No surprises
+
+
+def test_shared_mesh_warns_and_can_be_made_single_user(scene):
+    obj = grid_object(n=4, h=0.5)
+    twin = bpy.data.objects.new("Twin", obj.data)
+    scene.collection.objects.link(twin)
+    from dgpc_decal import stack
+
+    assert any("shared by 2 objects" in w for w in stack.geometry_warnings(obj))
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=0.8, single_user=True) == {"FINISHED"}
+    assert obj.data is not twin.data and "DGPC Decals 1" in obj.data.uv_layers
+    assert "DGPC Decals 1" not in twin.data.uv_layers
+
+
+def test_modifiers_are_reported_as_the_cage(scene):
+    from dgpc_decal import stack
+
+    obj = grid_object(n=4, h=0.5)
+    obj.modifiers.new("Subdivision", "SUBSURF")
+    assert any("without its modifiers (Subdivision)" in w for w in stack.geometry_warnings(obj))
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=0.8) == {"FINISHED"}
+
+
+def test_selected_vertex_needs_one_vertex(scene):
+    obj = grid_object(n=4, h=0.5)
+    for v in obj.data.vertices:
+        v.select = True  # a fresh primitive: every vertex selected
+    with pytest.raises(RuntimeError, match="25 vertices are selected and none is active"):
+        stamp(size=0.8, base="VERTEX")
+    for v in obj.data.vertices:
+        v.select = False
+    with pytest.raises(RuntimeError, match="no vertex is selected"):
+        stamp(size=0.8, base="VERTEX")
+    obj.data.vertices[12].select = True
+    assert stamp(size=0.8, base="VERTEX") == {"FINISHED"}
+    assert np.allclose(obj.dgpc.decals[0].anchor_point, obj.data.vertices[12].co)
+
+
+def test_report_speaks_of_stretch():
+    from dgpc_decal import decal_logic
+
+    assert decal_logic.stretch_words(math.log(1.12)) == "stretch up to 12 %"
+
+
+def test_hide_and_opacity_drive_the_group(scene):
+    obj = grid_object(n=4, h=0.5)
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=0.8, image=solid_image("Red", (1, 0, 0, 1)).name, opacity=0.5) == {"FINISHED"}
+    decal = obj.dgpc.decals[0]
+    node = bpy.data.node_groups["DGPC Decal " + decal.uid].nodes["Opacity"]
+    assert node.inputs[1].default_value == pytest.approx(0.5)
+    decal.hide = True
+    assert node.inputs[1].default_value == 0.0
+    decal.hide = False
+    assert node.inputs[1].default_value == pytest.approx(0.5)
+
+
+# === Undo
+
+
+def test_stack_stamp_is_one_undo_step(scene):
+    grid_object(n=4, h=0.5)
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    bpy.ops.ed.undo_push(message="before")
+    before = mesh_bytes(bpy.data.objects["Grid"].data)
+    assert bpy.ops.dgpc.stamp_decal("EXEC_DEFAULT", True, size=0.8, uv_layer="") == {"FINISHED"}
+    assert len(bpy.data.objects["Grid"].dgpc.decals) == 1
+    bpy.ops.ed.undo()
+    obj = bpy.data.objects["Grid"]
+    assert len(obj.dgpc.decals) == 0 and mesh_bytes(obj.data) == before
+
+
+# === The image in a render
+
+
+def test_cycles_render_shows_the_image_at_the_decal_centre(scene, tmp_path):
+    from dgpc_decal import render
+
+    obj = grid_object(n=8, h=0.25)  # 2 x 2 plane at z = 0
+    base = bpy.data.materials.new("Grey")
+    base.diffuse_color = (0.5, 0.5, 0.5, 1.0)
+    obj.data.materials.append(base)
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=0.8, image=solid_image("Red", (1, 0, 0, 1)).name) == {"FINISHED"}
+    cam_data = bpy.data.cameras.new("Cam")
+    cam_data.type = "ORTHO"
+    cam_data.ortho_scale = 2.0
+    cam = bpy.data.objects.new("Cam", cam_data)
+    cam.location = (1.0, 1.0, 3.0)  # looking straight down at the decal's centre
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    path = str(tmp_path / "render.png")
+    render.render_png(obj, path, samples=4, resolution=(24, 24))
+    image = bpy.data.images.load(path)
+    px = np.array(image.pixels[:]).reshape(24, 24, 4)
+    centre, corner = px[12, 12, :3], px[1, 1, :3]
+    assert centre[0] > 0.05 and centre[0] > 2.5 * max(centre[1], centre[2]), centre  # the image's red (grey: 1)
+    assert abs(corner[0] - corner[1]) < 0.1 * max(corner[0], 1e-3) and corner[0] > 0.05, corner  # grey outside
