@@ -5,7 +5,8 @@ set -euo pipefail
 
 packages=(g++ make cmake pkg-config libglm-dev libgtest-dev libtinyobjloader-dev
           python3-dev python3-numpy python3-pytest python3-venv pybind11-dev blender libcgal-dev
-          libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libsm6 libgl1 libegl1)  # last line: bpy headless
+          libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libsm6 libgl1 libegl1  # bpy headless
+          xvfb xauth libgl1-mesa-dri)  # the GUI test: Blender 3.4 under Xvfb with Mesa's software OpenGL
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -98,7 +98,8 @@ def compute_patch(entry, source: dict, shape: DecalShape, with_sigma: bool = Tru
     if shape.mirror:
         uv[:, 0] = 1.0 - uv[:, 0]
     decal_logic.square_to_rect(uv, shape.size, shape.aspect)
-    face_sizes = np.diff(entry.arrays.face_offsets)[decal["faces"]]
+    offsets = entry.arrays.face_offsets
+    face_sizes = offsets[decal["faces"] + 1] - offsets[decal["faces"]]  # the decal's faces only, not O(mesh)
     lo, hi, reach = core.per_face_bounds(uv, face_sizes)
     # As in core.stamp: a folded face counts only near the rectangle (beyond a cut
     # locus its reversed UV polygon could wrap around the image).
@@ -107,12 +108,11 @@ def compute_patch(entry, source: dict, shape: DecalShape, with_sigma: bool = Tru
     overlaps = (lo[:, 0] <= 1.0) & (lo[:, 1] <= 1.0) & (hi[:, 0] >= 0.0) & (hi[:, 1] >= 0.0)
     inside = overlaps & (~folded | near)
     keep = core.repeat_per_corner(inside, face_sizes)
-    t2 = clock()
     patch = Patch(faces=decal["faces"][inside], face_sizes=face_sizes[inside], corners=decal["corners"][keep],
                   uv=uv[keep].astype(np.float32), sigma=decal["sigma"][inside] if with_sigma else None,
                   folded=folded[inside], source=polar.source, normal=np.asarray(normal, dtype=float),
                   polar_vertices=polar.vertices, polar_distance=polar.distance, polar_angle=polar.angle)
-    patch.timings = {"dgpc": t1 - t0, "uv": t2 - t1}
+    patch.timings = {"dgpc": t1 - t0, "uv": clock() - t1}
     return patch
 
 
@@ -151,11 +151,16 @@ class Placer:
     """Live placement on one mesh (world-space arrays): `update` gives the preview for
     a surface point under the mouse. Reuses the cache entry's mesh, locator and solver."""
 
-    def __init__(self, cache: core.MeshCache, arrays: core.MeshArrays, key=None, lift: float = 1e-3):
+    def __init__(self, cache: core.MeshCache, arrays: core.MeshArrays, key=None, lift: float = 1e-3,
+                 warm: bool = True):
         self.arrays = arrays
         self.entry = cache.get(arrays, False, key)
         self.entry.nearest(np.zeros(3))  # the first query scans; from the second on, the grid answers
         self.entry.nearest(np.zeros(3))
+        if warm:
+            # The solver builds each vertex's fan records on first use: one query over the
+            # whole mesh builds them all now, so that no mouse move pays for them.
+            self.entry.solver.compute(vertex=0, max_distance=float("inf"))
         self.lift = lift                # relative to the decal size
         self.last = None
 
@@ -167,7 +172,7 @@ class Placer:
         patch = compute_patch(self.entry, source, shape, with_sigma=False)
         t2 = clock()
         corner_vertices = self.arrays.corner_vertices[patch.corners]
-        positions = np.asarray(self.arrays.positions, dtype=np.float32)[corner_vertices]
+        positions = self.arrays.positions[corner_vertices].astype(np.float32)
         indices = fan_triangles(patch.face_sizes)
         if len(patch.faces):
             # Lift each face along its own normal (from its first fan triangle), so the
@@ -202,7 +207,12 @@ def anchor_source(entry, arrays: core.MeshArrays, face: int, point, size: float)
     else the nearest surface point to the point."""
     polygon = face_polygon(arrays, face)
     if polygon is not None and decal_logic.anchor_face_holds(polygon, point, size):
-        return resolve_source(entry, point=point, face=face)
+        source = resolve_source(entry, point=point, face=face)
+        try:  # the core's own test of the point (a point on the face's edge may fall just outside it)
+            entry.solver.compute(**source, max_distance=1e-300)
+            return source
+        except ValueError:
+            pass
     return resolve_source(entry, point=point)
 
 
