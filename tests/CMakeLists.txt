@@ -70,6 +70,18 @@ if(DGPC_BUILD_PYTHON)
   endif()
   set_tests_properties(${_blender_tests} PROPERTIES ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon"
     TIMEOUT 600)
+  # Live placement in Blender 3.4's real GUI, under Xvfb with Mesa's software OpenGL,
+  # driven by simulated events (mouse moves, wheel, clicks, Esc); exits 0 when every check passed.
+  find_program(DGPC_XVFB_RUN xvfb-run)
+  if(DGPC_XVFB_RUN)
+    add_test(NAME blender_gui_3x COMMAND ${DGPC_XVFB_RUN} -a -s "-screen 0 1280x800x24" ${DGPC_BLENDER}
+      --factory-startup --enable-event-simulate --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/gui_place.py)
+    set_tests_properties(blender_gui_3x PROPERTIES
+      ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon;LIBGL_ALWAYS_SOFTWARE=1" TIMEOUT 600)
+  else()
+    add_test(NAME blender_gui_3x COMMAND sh -c "echo 'blender_gui_3x: skipped: no xvfb-run (scripts/setup.sh installs xvfb)'; exit 77")
+    set_tests_properties(blender_gui_3x PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
 endif()
 
 if(DGPC_BUILD_BENCH)

@@ -10,6 +10,8 @@ Mesh-decal objects get a material of their own (decal_object_material).
 
 import bpy
 
+from . import bl_compat
+
 GROUP_PREFIX = "DGPC Decal "
 NODE_PREFIX = "DGPC Decal "
 
@@ -99,9 +101,8 @@ def own_materials(obj) -> list:
             mat = slot.material = bpy.data.materials.new(f"{obj.name} Base")
         elif mat.users > 1 and not any(_is_decal_node(n) for n in (mat.node_tree.nodes if mat.node_tree else ())):
             mat = slot.material = mat.copy()
-        if mat.node_tree is None:
-            colour = tuple(mat.diffuse_color)
-            mat.use_nodes = True
+        colour = tuple(mat.diffuse_color)
+        if bl_compat.ensure_node_tree(mat):
             principled = next((n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"), None)
             if principled is not None:
                 principled.inputs["Base Color"].default_value = colour
@@ -165,7 +166,7 @@ def decal_object_material(decal, uv_layer: str):
     mat = decal.decal_object.data.materials[0] if decal.decal_object and decal.decal_object.data.materials else None
     if mat is None:
         mat = bpy.data.materials.new(name)
-        mat.use_nodes = True
+        bl_compat.ensure_node_tree(mat)
     tree = mat.node_tree
     for node in list(tree.nodes):
         tree.nodes.remove(node)

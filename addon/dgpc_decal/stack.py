@@ -10,13 +10,14 @@ is written in Object Mode only, after everything that can fail has succeeded.
 from __future__ import annotations
 
 import contextlib
+import uuid
 from dataclasses import dataclass, field, replace
 
 import bpy
 import numpy as np
 from mathutils import Matrix, Vector
 
-from . import bl_mesh, core, decal_compute, decal_logic, decal_material, stamping
+from . import bl_compat, bl_mesh, core, decal_compute, decal_logic, decal_material, stamping
 
 CACHE = stamping.CACHE  # one native mesh per Blender mesh, shared with the scripts' path
 OUTSIDE = np.array(core.OUTSIDE_UV, dtype=np.float32)
@@ -192,7 +193,7 @@ def _remove_attribute(mesh, name):
 def new_record(obj, name: str | None = None):
     settings = obj.dgpc
     decal = settings.decals.add()
-    decal.uid = f"{obj.name}.{settings.next_uid}"
+    decal.uid = uuid.uuid4().hex[:10]  # names its node group and attributes: short, unique across objects
     decal.name = name or f"Decal {settings.next_uid}"
     settings.next_uid += 1
     settings.active_index = len(settings.decals) - 1
@@ -352,9 +353,7 @@ def _make_decal_object(obj, decal, patch, wm: WorldMesh):
     mesh.loops.add(len(remap))
     mesh.loops.foreach_set("vertex_index", remap.astype(np.int32))
     mesh.polygons.add(len(patch.faces))
-    mesh.polygons.foreach_set("loop_start", offsets[:-1])
-    with contextlib.suppress(AttributeError, TypeError, RuntimeError):
-        mesh.polygons.foreach_set("loop_total", np.diff(offsets).astype(np.int32))  # Blender 3.x needs it
+    bl_compat.set_faces(mesh, offsets[:-1], np.diff(offsets).astype(np.int32))
     mesh.update(calc_edges=True)
     layer = mesh.uv_layers.new(name="UVMap")
     layer.data.foreach_set("uv", np.ascontiguousarray(patch.uv, dtype=np.float32).ravel())
