@@ -45,10 +45,10 @@ class Patch:
 
     @property
     def max_abs_sigma(self) -> float:
+        """The stretch an artist is told: 98 % of the unfolded faces stay within it."""
         if self.sigma is None:
             return 0.0
-        live = self.sigma[~self.folded]
-        return float(np.max(np.abs(live))) if len(live) else 0.0
+        return decal_logic.typical_stretch(self.sigma, self.folded)
 
     @property
     def extent(self) -> tuple:

@@ -58,9 +58,11 @@ def stretch_words(max_abs_sigma: float) -> str:
     area change as a percentage."""
     if not math.isfinite(max_abs_sigma):
         return "stretch unknown"
-    percent = 100.0 * (math.exp(abs(max_abs_sigma)) - 1.0)
+    percent = 100.0 * (math.exp(min(abs(max_abs_sigma), 50.0)) - 1.0)
     if percent < 0.5:
         return "no visible stretch"
+    if percent >= 1000.0:
+        return "stretch over 1000 %"
     return f"stretch up to {percent:.0f} %" if percent >= 9.5 else f"stretch up to {percent:.1f} %"
 
 
@@ -116,6 +118,14 @@ def anchor_face_holds(polygon, point, size: float) -> bool:
 
 
 # === UV tiles on a shared layer
+
+
+def typical_stretch(sigma, folded, share: float = 0.98) -> float:
+    """The |sigma| that `share` of the decal's unfolded faces stay within: an artist's
+    "stretch up to", which a few sliver faces near a fold or a cut do not decide."""
+    sigma = np.abs(np.asarray(sigma, dtype=float)[~np.asarray(folded, dtype=bool)])
+    sigma = sigma[np.isfinite(sigma)]
+    return float(np.quantile(sigma, share)) if len(sigma) else 0.0
 
 
 def allocate_tile(taken: list, extent: tuple) -> int:

@@ -123,7 +123,7 @@ def _base_socket(tree, output):
 def restack(obj, decals) -> None:
     """Chain the layer decals' groups over every material of `obj`, in list order, and
     drop group nodes of decals that are gone or live in mesh-decal objects."""
-    wanted = [d for d in decals if d.kind == "LAYER"]
+    wanted = [d for d in decals if d.kind == "LAYER" and d.image is not None]  # no image: UVs only
     if not wanted and not any(slot.material and slot.material.node_tree and
                               any(_is_decal_node(n) for n in slot.material.node_tree.nodes)
                               for slot in obj.material_slots):

@@ -29,9 +29,9 @@ def _image_changed(self, context):
     from . import decal_material
 
     if self.kind == "LAYER":
-        group = bpy.data.node_groups.get(decal_material.group_name(self.uid))
-        if group is not None:
-            group.nodes["Image"].image = self.image
+        obj = self.id_data  # the stack's object: a decal that gets (or loses) its image joins (or leaves) the chain
+        if isinstance(obj, bpy.types.Object) and obj.type == "MESH":
+            decal_material.restack(obj, obj.dgpc.decals)
     elif self.decal_object is not None and self.decal_object.data.materials:
         node = self.decal_object.data.materials[0].node_tree.nodes.get("Image")
         if node is not None:

@@ -267,10 +267,11 @@ def suzanne_stack():
     rv3d.view_rotation = Quaternion(Vector((1.0, 0.0, 0.0)), math.radians(80))  # from the front, a little above
     rv3d.view_location = (0.0, 0.0, 0.2)
     rv3d.view_distance = 6.5
+    bpy.context.scene.dgpc.size = 0.55
     yield 0.3
-    for name, colour, point in (("Blue", (0.1, 0.4, 1.0), (0.0, -0.9, 0.6)),
-                                ("Green", (0.2, 0.8, 0.2), (0.45, -0.8, 0.35)),
-                                ("Orange", (1.0, 0.5, 0.0), (-0.35, -0.85, 0.2))):
+    for name, colour, point in (("Blue", (0.1, 0.4, 1.0), (0.0, -0.9, 0.62)),
+                                ("Green", (0.2, 0.8, 0.2), (0.22, -0.9, 0.45)),
+                                ("Orange", (1.0, 0.5, 0.0), (-0.22, -0.9, 0.42))):
         bpy.context.scene.dgpc.image = pattern(name + " decal", colour)
         with override():
             bpy.ops.dgpc.place_decal("INVOKE_DEFAULT")
@@ -282,18 +283,18 @@ def suzanne_stack():
         yield 0.5
     check("three decals on Suzanne", len(suzanne.dgpc.decals) == 3, str(len(suzanne.dgpc.decals)))
     area.spaces.active.shading.type = "MATERIAL"
-    for _ in range(40):  # EEVEE compiles its shaders on the CPU: wait for it
+    for k in range(60):  # EEVEE compiles its shaders on the CPU: wait for it
         yield 1.0
         running = getattr(bpy.app, "is_job_running", None)
-        if running is None or not running("SHADER_COMPILATION"):
+        if k >= 10 and (running is None or not running("SHADER_COMPILATION")):
             break
-    yield 2.0
+    yield 3.0
     screenshot("gui_stack_material_preview.png")
     with override():
         bpy.ops.dgpc.place_decal("INVOKE_DEFAULT")
     yield 0.2
     send("MOUSEMOVE", "NOTHING", *pixel_of((0.2, -0.95, -0.2)))
-    yield 1.5
+    yield 3.0
     screenshot("gui_live_preview_suzanne.png")
     send("ESC", "PRESS")
     yield 0.2

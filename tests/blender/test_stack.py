@@ -394,3 +394,14 @@ def test_cycles_render_shows_the_image_at_the_decal_centre(scene, tmp_path):
     centre, corner = px[12, 12, :3], px[1, 1, :3]
     assert centre[0] > 0.05 and centre[0] > 2.5 * max(centre[1], centre[2]), centre  # the image's red (grey: 1)
     assert abs(corner[0] - corner[1]) < 0.1 * max(corner[0], 1e-3) and corner[0] > 0.05, corner  # grey outside
+
+
+def test_a_decal_without_image_gets_its_group_when_it_gets_one(scene):
+    obj = grid_object(n=4, h=0.5)
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=0.8) == {"FINISHED"}
+    decal = obj.dgpc.decals[0]
+    assert ("DGPC Decal " + decal.uid) not in bpy.data.node_groups  # UVs only: nothing to show
+    decal.image = solid_image("Late", (1, 1, 0, 1))
+    assert chain(obj) == [decal.name]
+    assert bpy.data.node_groups["DGPC Decal " + decal.uid].nodes["Image"].image.name == "Late"

@@ -44,6 +44,15 @@ def test_stretch_words():
     assert logic.stretch_words(-math.log(1.12)) == "stretch up to 12 %"
     assert logic.stretch_words(math.log(1.031)) == "stretch up to 3.1 %"
     assert logic.stretch_words(math.nan) == "stretch unknown"
+    assert logic.stretch_words(12.0) == "stretch over 1000 %"
+    # A few sliver faces (2 of 200) do not decide the figure; folded faces do not count.
+    sigma = np.full(200, math.log(1.05))
+    sigma[:2] = 9.0
+    folded = np.zeros(200, dtype=bool)
+    assert logic.typical_stretch(sigma, folded) == pytest.approx(math.log(1.05))
+    sigma[2:10], folded[2:10] = 5.0, True
+    assert logic.typical_stretch(sigma, folded) == pytest.approx(math.log(1.05))
+    assert logic.typical_stretch(np.zeros(0), np.zeros(0, dtype=bool)) == 0.0
 
 
 # === Anchors
