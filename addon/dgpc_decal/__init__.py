@@ -30,13 +30,15 @@ def register():
         bpy.utils.register_class(cls)
     bpy.types.Scene.dgpc = bpy.props.PointerProperty(type=DGPC_Settings)
     bpy.types.Object.dgpc = bpy.props.PointerProperty(type=DGPC_ObjectDecals)
+    ui.add_menus()
 
 
 def unregister():
     import bpy
 
-    from . import stamping
+    from . import stamping, ui
 
+    ui.remove_menus()
     del bpy.types.Object.dgpc
     del bpy.types.Scene.dgpc
     for cls in reversed(_classes or ()):

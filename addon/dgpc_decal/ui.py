@@ -124,4 +124,31 @@ class DGPC_PT_advanced(bpy.types.Panel):
         layout.prop(settings, "eps", text="Accept Eps")
 
 
-CLASSES = (DGPC_UL_decals, DGPC_PT_main, DGPC_PT_stack, DGPC_PT_advanced)
+class DGPC_MT_decals(bpy.types.Menu):
+    """Object > Geodesic Decals: where F3's menu search finds the tools"""
+
+    bl_label = "Geodesic Decals"
+    bl_idname = "DGPC_MT_decals"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.operator("dgpc.place_decal", icon="MOUSE_MOVE")
+        layout.operator("dgpc.stamp_decal", icon="PIVOT_CURSOR")
+        layout.operator("dgpc.edit_decal")
+        layout.operator("dgpc.reapply_decals")
+        layout.operator("dgpc.extract_decal")
+
+
+def _object_menu(self, context):
+    self.layout.menu(DGPC_MT_decals.bl_idname)
+
+
+def add_menus():
+    bpy.types.VIEW3D_MT_object.append(_object_menu)
+
+
+def remove_menus():
+    bpy.types.VIEW3D_MT_object.remove(_object_menu)
+
+
+CLASSES = (DGPC_UL_decals, DGPC_PT_main, DGPC_PT_stack, DGPC_PT_advanced, DGPC_MT_decals)

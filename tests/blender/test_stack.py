@@ -405,3 +405,12 @@ def test_a_decal_without_image_gets_its_group_when_it_gets_one(scene):
     decal.image = solid_image("Late", (1, 1, 0, 1))
     assert chain(obj) == [decal.name]
     assert bpy.data.node_groups["DGPC Decal " + decal.uid].nodes["Image"].image.name == "Late"
+
+
+def test_tools_are_in_the_object_menu_for_f3(scene):
+    from dgpc_decal import ui
+
+    assert hasattr(bpy.types, "DGPC_MT_decals")
+    assert ui._object_menu in bpy.types.VIEW3D_MT_object._dyn_ui_initialize()  # the menu's draw functions
+    for op in ("place_decal", "stamp_decal", "edit_decal", "remove_decal", "move_decal", "reapply_decals"):
+        assert hasattr(bpy.ops.dgpc, op), op
