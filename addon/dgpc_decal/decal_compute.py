@@ -151,16 +151,15 @@ class Placer:
     """Live placement on one mesh (world-space arrays): `update` gives the preview for
     a surface point under the mouse. Reuses the cache entry's mesh, locator and solver."""
 
-    def __init__(self, cache: core.MeshCache, arrays: core.MeshArrays, key=None, lift: float = 1e-3,
-                 warm: bool = True):
+    def __init__(self, cache: core.MeshCache, arrays: core.MeshArrays, key=None, lift: float = 1e-3):
         self.arrays = arrays
         self.entry = cache.get(arrays, False, key)
         self.entry.nearest(np.zeros(3))  # the first query scans; from the second on, the grid answers
         self.entry.nearest(np.zeros(3))
-        if warm:
-            # The solver builds each vertex's fan records on first use: one query over the
-            # whole mesh builds them all now, so that no mouse move pays for them.
-            self.entry.solver.compute(vertex=0, max_distance=float("inf"))
+        # The solver builds each vertex's fan records on first use. Building them all
+        # up front (one whole-mesh query) was tried and dropped: the records then lie in
+        # that sweep's order, and a local query over them took twice as long
+        # (1M-vertex grid, 21k reached: 23-34 ms against 11-13 ms).
         self.lift = lift                # relative to the decal size
         self.last = None
 
