@@ -414,3 +414,37 @@ def test_tools_are_in_the_object_menu_for_f3(scene):
     assert ui._object_menu in bpy.types.VIEW3D_MT_object._dyn_ui_initialize()  # the menu's draw functions
     for op in ("place_decal", "stamp_decal", "edit_decal", "remove_decal", "move_decal", "reapply_decals"):
         assert hasattr(bpy.ops.dgpc, op), op
+
+
+def test_stack_decal_on_a_scaled_mirrored_object_in_edit_mode(scene):
+    import bmesh
+
+    obj = grid_object(n=8, h=0.25)
+    obj.scale = (-2.0, 2.0, 1.0)
+    bpy.context.view_layer.update()
+    bpy.ops.object.mode_set(mode="EDIT")
+    bm = bmesh.from_edit_mesh(obj.data)
+    bm.verts.ensure_lookup_table()
+    for v in bm.verts:
+        v.select = False
+    bm.verts[40].select = True  # the centre (1, 1, 0) in object space
+    bm.select_history.add(bm.verts[40])
+    bmesh.update_edit_mesh(obj.data)
+    assert stamp(size=1.0, base="AUTO") == {"FINISHED"}
+    assert obj.mode == "EDIT"
+    bpy.ops.object.mode_set(mode="OBJECT")
+    decal = obj.dgpc.decals[0]
+    assert np.allclose(decal.anchor_point, (1.0, 1.0, 0.0), atol=1e-6)
+    uv = corner_uvs(obj.data, decal.uv_layer)
+    co = np.array([tuple(obj.matrix_world @ obj.data.vertices[l.vertex_index].co) for l in obj.data.loops])
+    mine = ~np.all(uv == -1.0, axis=1)
+    centre = np.array(obj.matrix_world @ Vector((1.0, 1.0, 0.0)))
+    # World-sized and upright, read from the front (+Z): u along world +x, v along world +y.
+    np.testing.assert_allclose(uv[mine, 0] - decal.tile, 0.5 + (co[mine, 0] - centre[0]) / 1.0, atol=1e-5)
+    np.testing.assert_allclose(uv[mine, 1], 0.5 + (co[mine, 1] - centre[1]) / 1.0, atol=1e-5)
+    # Re-applied after the object moved: the decal stays on the same surface point.
+    obj.location = (3.0, 0.0, 0.0)
+    bpy.context.view_layer.update()
+    assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}
+    assert np.allclose(obj.dgpc.decals[0].anchor_point, (1.0, 1.0, 0.0), atol=1e-6)
+    np.testing.assert_allclose(corner_uvs(obj.data, decal.uv_layer), uv, atol=1e-5)
