@@ -448,3 +448,34 @@ def test_stack_decal_on_a_scaled_mirrored_object_in_edit_mode(scene):
     assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}
     assert np.allclose(obj.dgpc.decals[0].anchor_point, (1.0, 1.0, 0.0), atol=1e-6)
     np.testing.assert_allclose(corner_uvs(obj.data, decal.uv_layer), uv, atol=1e-5)
+
+
+def test_make_single_user_operator(scene):
+    obj = grid_object(n=2, h=0.5)
+    twin = bpy.data.objects.new("Twin", obj.data)
+    scene.collection.objects.link(twin)
+    assert bpy.ops.dgpc.make_single_user("EXEC_DEFAULT") == {"FINISHED"}
+    assert obj.data is not twin.data and obj.data.users == 1
+    assert bpy.ops.dgpc.make_single_user("EXEC_DEFAULT") == {"CANCELLED"}  # nothing left to do: says so
+
+
+def test_mesh_decal_object_can_be_edited_hidden_and_removed(scene):
+    obj = grid_object(n=8, h=0.25)
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=0.6, image=solid_image("Red", (1, 0, 0, 1)).name) == {"FINISHED"}
+    assert bpy.ops.dgpc.extract_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
+    decal = obj.dgpc.decals[0]
+    first = decal.decal_object.name
+    assert bpy.ops.dgpc.edit_decal("EXEC_DEFAULT", index=0, location=(0.5, 1.5, 0.0)) == {"FINISHED"}
+    decal = obj.dgpc.decals[0]
+    assert decal.kind == "OBJECT" and np.allclose(decal.anchor_point, (0.5, 1.5, 0.0))
+    xs = np.array([v.co.x for v in decal.decal_object.data.vertices])
+    ys = np.array([v.co.y for v in decal.decal_object.data.vertices])
+    assert abs(xs.mean() - 0.5) < 0.1 and abs(ys.mean() - 1.5) < 0.1  # moved with the edit
+    assert len([o for o in bpy.data.objects if o.get("dgpc_decal_of") == obj.name]) == 1  # the old one is gone
+    decal.hide = True
+    assert decal.decal_object.hide_render and decal.decal_object.hide_viewport
+    decal.opacity = 0.25
+    assert decal.decal_object.data.materials[0].node_tree.nodes["Opacity"].inputs[1].default_value == pytest.approx(0.25)
+    assert bpy.ops.dgpc.remove_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
+    assert first not in bpy.data.objects and not obj.dgpc.decals
