@@ -77,13 +77,12 @@ def resolve_source(entry, point=None, vertex=None, face=None) -> dict:
     return {"face": hit["face"], "point": hit["point"]}
 
 
-def compute_patch(entry, source: dict, shape: DecalShape, with_sigma: bool = True) -> Patch:
-    """The decal's patch around `source` (see resolve_source). Raises ValueError."""
+def decal_polar(entry, source: dict, shape: DecalShape):
+    """Geodesic polar coordinates over the decal's reach, theta = 0 along its right;
+    and the surface normal at the source."""
     dgpc = native.load()
-    clock = time.perf_counter
-    t0 = clock()
-    width, height = decal_logic.decal_extent(shape.size, shape.aspect)
-    solver, mesh = entry.solver, entry.mesh
+    decal_logic.decal_extent(shape.size, shape.aspect)  # refuses a bad size or aspect
+    solver = entry.solver
     probe = solver.compute(**source, max_distance=1e-300)
     normal = probe.frame[2]
     up = np.asarray(shape.up, dtype=float) if shape.up is not None else core.default_up(normal)
@@ -92,6 +91,16 @@ def compute_patch(entry, source: dict, shape: DecalShape, with_sigma: bool = Tru
     right = dgpc.decal_right(up, normal)
     radius = decal_logic.reach_radius(shape.size, shape.aspect, shape.margin)
     polar = solver.compute(**source, direction=right, max_distance=radius, eps=shape.eps, cover_faces=True)
+    return polar, np.asarray(normal, dtype=float)
+
+
+def compute_patch(entry, source: dict, shape: DecalShape, with_sigma: bool = True) -> Patch:
+    """The decal's patch around `source` (see resolve_source). Raises ValueError."""
+    dgpc = native.load()
+    clock = time.perf_counter
+    t0 = clock()
+    mesh = entry.mesh
+    polar, normal = decal_polar(entry, source, shape)
     t1 = clock()
     decal = dgpc.decal_uv(mesh, polar, shape.size, -shape.rotation if shape.mirror else shape.rotation)
     uv = decal["uv"]
@@ -110,7 +119,7 @@ def compute_patch(entry, source: dict, shape: DecalShape, with_sigma: bool = Tru
     keep = core.repeat_per_corner(inside, face_sizes)
     patch = Patch(faces=decal["faces"][inside], face_sizes=face_sizes[inside], corners=decal["corners"][keep],
                   uv=uv[keep].astype(np.float32), sigma=decal["sigma"][inside] if with_sigma else None,
-                  folded=folded[inside], source=polar.source, normal=np.asarray(normal, dtype=float),
+                  folded=folded[inside], source=polar.source, normal=normal,
                   polar_vertices=polar.vertices, polar_distance=polar.distance, polar_angle=polar.angle)
     patch.timings = {"dgpc": t1 - t0, "uv": clock() - t1}
     return patch
@@ -164,31 +173,31 @@ class Placer:
         self.last = None
 
     def update(self, point, shape: DecalShape, timings: dict | None = None) -> Preview:
+        """The preview at the surface point nearest `point`: the faces and UVs the stamp
+        would write there (no sigma), as lifted triangles, in one native pass."""
+        dgpc = native.load()
         clock = time.perf_counter
         t0 = clock()
         source = resolve_source(self.entry, point=point)
         t1 = clock()
-        patch = compute_patch(self.entry, source, shape, with_sigma=False)
+        polar, normal = decal_polar(self.entry, source, shape)
         t2 = clock()
-        corner_vertices = self.arrays.corner_vertices[patch.corners]
-        positions = self.arrays.positions[corner_vertices].astype(np.float32)
-        indices = fan_triangles(patch.face_sizes)
-        if len(patch.faces):
-            # Lift each face along its own normal (from its first fan triangle), so the
-            # preview is drawn over the surface rather than fighting it for depth.
-            starts = np.concatenate(([0], np.cumsum(patch.face_sizes)[:-1]))
-            p0, p1, p2 = positions[starts], positions[starts + 1], positions[starts + 2]
-            normals = np.cross(p1 - p0, p2 - p0)
-            normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-30)
-            if np.dot(normals.sum(axis=0), patch.normal) < 0:  # the mesh's winding is against the normal
-                normals = -normals
-            positions += (shape.size * self.lift) * core.repeat_per_corner(normals, patch.face_sizes)
-        preview = Preview(positions=positions, uv=patch.uv, indices=indices,
-                          centre=np.asarray(source.get("point", point), dtype=float), patch=patch)
+        out = dgpc.decal_preview(self.entry.mesh, polar, shape.size,
+                                 -shape.rotation if shape.mirror else shape.rotation, shape.aspect, shape.mirror,
+                                 shape.margin, shape.size * self.lift)
         t3 = clock()
+        faces = out["faces"]
+        offsets = self.arrays.face_offsets
+        patch = Patch(faces=faces, face_sizes=offsets[faces + 1] - offsets[faces], corners=np.zeros(0, np.int32),
+                      uv=out["uv"], sigma=None, folded=np.zeros(len(faces), dtype=bool), source=polar.source,
+                      normal=normal, polar_vertices=polar.vertices, polar_distance=polar.distance,
+                      polar_angle=polar.angle)
+        preview = Preview(positions=out["positions"], uv=out["uv"], indices=out["triangles"],
+                          centre=np.asarray(source.get("point", point), dtype=float), patch=patch)
+        t4 = clock()
         if timings is not None:
-            timings.update(locate=t1 - t0, dgpc=patch.timings["dgpc"], uv=patch.timings["uv"],
-                           triangles=t3 - t2, total=t3 - t0)
+            # 'uv' is the native pass that gives UVs, lifted corners and triangles at once.
+            timings.update(locate=t1 - t0, dgpc=t2 - t1, uv=t3 - t2, triangles=t4 - t3, total=t4 - t0)
         self.last = preview
         return preview
 

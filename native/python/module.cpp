@@ -300,4 +300,35 @@ and the base point there: kind 'vertex' (vertex), 'edge' (edge=(a, b, t)) or 'fa
       R"(Decal texture coordinates uv = 0.5 + (r cos(theta - rotation), r sin(theta - rotation)) / size for
 every corner of each face whose vertices were all reached (theta = 0 must be the decal's right).
 Returns dict: faces (m,), corners (c,), uv (c,2), sigma (m,) = log(area 3D / area UV), folded (m,) bool.)");
+  m.def(
+      "decal_preview",
+      [](const dgpc::Mesh& mesh, const dgpc::PolarCoordinates& polar, double size, double rotation, double aspect,
+         bool mirror, double margin, double lift) {
+        dgpc::DecalPreview p;
+        {
+          py::gil_scoped_release release;
+          p = dgpc::decal_preview(mesh, polar, dgpc::PreviewOptions{size, rotation, aspect, mirror, margin, lift});
+        }
+        static_assert(sizeof(glm::vec2) == 2 * sizeof(float) && sizeof(glm::vec3) == 3 * sizeof(float),
+                      "glm vectors are packed floats");
+        const auto rows = static_cast<py::ssize_t>(p.uv.size());
+        py::array_t<float> uv({rows, py::ssize_t{2}});
+        py::array_t<float> positions({rows, py::ssize_t{3}});
+        py::array_t<int> triangles({static_cast<py::ssize_t>(p.triangles.size() / 3), py::ssize_t{3}});
+        if (rows) {
+          std::memcpy(uv.mutable_data(), p.uv.data(), p.uv.size() * sizeof(glm::vec2));
+          std::memcpy(positions.mutable_data(), p.positions.data(), p.positions.size() * sizeof(glm::vec3));
+        }
+        if (!p.triangles.empty())
+          std::memcpy(triangles.mutable_data(), p.triangles.data(), p.triangles.size() * sizeof(int));
+        return py::dict("faces"_a = array_of(p.faces), "uv"_a = uv, "positions"_a = positions,
+                        "triangles"_a = triangles);
+      },
+      "mesh"_a, "polar"_a, "size"_a, "rotation"_a = 0.0, "aspect"_a = 1.0, "mirror"_a = false, "margin"_a = 0.05,
+      "lift"_a = 0.0,
+      R"(What a live preview draws, in one pass: the faces decal_uv covers whose UVs meet the decal's
+rectangle (long side size, width / height aspect; folded faces only within margin of it), their
+corners' uv (c,2) float32 with the rectangle at [0, 1]^2 (u flipped if mirror), positions (c,3)
+float32 lifted by lift along each face's normal (on the source normal's side), and triangles
+(t,3) int32 into those corners (a fan per face). Returns dict faces, uv, positions, triangles.)");
 }

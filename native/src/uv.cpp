@@ -108,4 +108,69 @@ FaceDistortion face_distortion(const Mesh& mesh, const DecalUV& uv, const PolarC
   return out;
 }
 
+DecalPreview decal_preview(const Mesh& mesh, const PolarCoordinates& polar, const PreviewOptions& options) {
+  if (!(options.aspect > 0.0) || !std::isfinite(options.aspect))
+    throw InvalidInput("decal aspect must be finite and > 0, got " + std::to_string(options.aspect));
+  if (!std::isfinite(options.lift)) throw InvalidInput("preview lift must be finite");
+  const DecalUV square = decal_uv(mesh, polar, DecalOptions{options.size, options.rotation});
+  // The square of side `size` scaled onto the rectangle: the short side spans [0, 1] too.
+  const double su = options.aspect >= 1.0 ? 1.0 : 1.0 / options.aspect;
+  const double sv = options.aspect >= 1.0 ? options.aspect : 1.0;
+  const double near = 0.5 * (1.0 + options.margin);
+  DecalPreview out;
+  std::vector<glm::dvec3> normals;  // per kept face, oriented as the mesh's pieces are
+  glm::dvec3 total(0.0);
+  size_t k = 0;
+  for (const int f : square.faces) {
+    const int n = mesh.face_size(f);
+    // Folded as face_distortion has it: the UV polygon's signed area against theta's orientation.
+    double area = 0.0;
+    for (int t = 0; t < n; ++t) {
+      const glm::dvec2& a = square.uv[k + t];
+      const glm::dvec2& b = square.uv[k + (t + 1) % n];
+      area += a.x * b.y - a.y * b.x;
+    }
+    const double orient = (mesh.is_flipped(f) ? -1.0 : 1.0) * (polar.mirrored ? -1.0 : 1.0);
+    const bool folded = !(area * orient > 0.0);
+    double lo_u = 1e300, lo_v = 1e300, hi_u = -1e300, hi_v = -1e300, reach = 1e300;
+    for (int t = 0; t < n; ++t) {
+      glm::dvec2 uv = square.uv[k + t];
+      uv = {0.5 + (uv.x - 0.5) * su, 0.5 + (uv.y - 0.5) * sv};
+      if (options.mirror) uv.x = 1.0 - uv.x;
+      lo_u = std::min(lo_u, uv.x), hi_u = std::max(hi_u, uv.x);
+      lo_v = std::min(lo_v, uv.y), hi_v = std::max(hi_v, uv.y);
+      reach = std::min(reach, std::max(std::abs(uv.x - 0.5), std::abs(uv.y - 0.5)));
+    }
+    const bool meets = lo_u <= 1.0 && lo_v <= 1.0 && hi_u >= 0.0 && hi_v >= 0.0;
+    if (meets && (!folded || reach <= near)) {
+      const size_t first = out.uv.size();
+      for (int t = 0; t < n; ++t) {
+        glm::dvec2 uv = square.uv[k + t];
+        uv = {0.5 + (uv.x - 0.5) * su, 0.5 + (uv.y - 0.5) * sv};
+        if (options.mirror) uv.x = 1.0 - uv.x;
+        out.uv.emplace_back(static_cast<float>(uv.x), static_cast<float>(uv.y));
+      }
+      for (int t = 1; t + 1 < n; ++t)
+        out.triangles.insert(out.triangles.end(), {static_cast<int>(first), static_cast<int>(first) + t,
+                                                   static_cast<int>(first) + t + 1});
+      glm::dvec3 normal = mesh.face_normal(f);
+      const double len = glm::length(normal);
+      normal = len > 0.0 ? normal * ((mesh.is_flipped(f) ? -1.0 : 1.0) / len) : glm::dvec3(0.0);
+      total += normal;
+      normals.push_back(normal);
+      out.faces.push_back(f);
+    }
+    k += n;
+  }
+  // One side for the whole decal: the side of the normal at the source.
+  const double side = glm::dot(total, polar.frame.normal) < 0.0 ? -options.lift : options.lift;
+  out.positions.reserve(out.uv.size());
+  for (size_t j = 0; j < out.faces.size(); ++j) {
+    const int f = out.faces[j];
+    for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c)
+      out.positions.emplace_back(glm::vec3(mesh.position(mesh.corner_vertex(c)) + side * normals[j]));
+  }
+  return out;
+}
+
 }  // namespace dgpc

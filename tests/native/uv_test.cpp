@@ -1,5 +1,6 @@
 #include "dgpc/uv.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -218,6 +219,63 @@ TEST(SurfaceLocator, AgreesWithTheLinearPass) {
     }
   }
   expect_invalid([] { SurfaceLocator(make_mesh(Arrays{{{0, 0, 0}}, {0}, {}})); }, "the mesh has no faces");
+}
+
+// The preview on a plane: a 2 x 1 rectangle around p, exact UVs, only the faces
+// meeting it, corners lifted along +z, a fan of triangles per face.
+TEST(DecalPreview, PlanarRectangleLiftAndTriangles) {
+  const Mesh mesh = make_mesh(mixed_polygon_mesh(3));
+  const glm::dvec3 p(2.3, 4.6, 0.0);
+  const SurfacePoint at = nearest_surface_point(mesh, p);
+  GeodesicPolarOptions options;
+  options.direction = decal_right({0, 1, 0}, {0, 0, 1});
+  options.max_distance = 0.5 * std::hypot(2.0, 1.0) * 1.05;
+  options.cover_faces = true;
+  const PolarCoordinates polar = geodesic_polar(mesh, at.source, options);
+  for (bool mirror : {false, true}) {
+    PreviewOptions preview;
+    preview.size = 2.0;
+    preview.aspect = 2.0;
+    preview.mirror = mirror;
+    preview.lift = 0.01;
+    const DecalPreview out = decal_preview(mesh, polar, preview);
+    ASSERT_FALSE(out.faces.empty());
+    ASSERT_EQ(out.uv.size(), out.positions.size());
+    size_t corners = 0, triangles = 0;
+    for (const int f : out.faces) corners += mesh.face_size(f), triangles += mesh.face_size(f) - 2;
+    EXPECT_EQ(out.uv.size(), corners);
+    EXPECT_EQ(out.triangles.size(), 3 * triangles);
+    size_t k = 0;
+    for (const int f : out.faces) {
+      double lo_u = 1e9, hi_u = -1e9, lo_v = 1e9, hi_v = -1e9;
+      for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c, ++k) {
+        const glm::dvec3 x = mesh.position(mesh.corner_vertex(c));
+        const double u = 0.5 + (x.x - p.x) / 2.0, v = 0.5 + (x.y - p.y) / 1.0;
+        EXPECT_NEAR(out.uv[k].x, mirror ? 1.0 - u : u, 1e-5);
+        EXPECT_NEAR(out.uv[k].y, v, 1e-5);
+        EXPECT_NEAR(out.positions[k].x, x.x, 1e-5);
+        EXPECT_NEAR(out.positions[k].z, 0.01, 1e-6);  // lifted to the source normal's side
+        lo_u = std::min(lo_u, u), hi_u = std::max(hi_u, u), lo_v = std::min(lo_v, v), hi_v = std::max(hi_v, v);
+      }
+      EXPECT_TRUE(lo_u <= 1.0 && hi_u >= 0.0 && lo_v <= 1.0 && hi_v >= 0.0) << "face " << f << " misses the image";
+    }
+    for (const int t : out.triangles) EXPECT_LT(t, static_cast<int>(out.uv.size()));
+    // Every covered face that meets the rectangle is there.
+    const DecalUV all = decal_uv(mesh, polar, DecalOptions{2.0, 0.0});
+    size_t meeting = 0;
+    for (size_t j = 0, q = 0; j < all.faces.size(); q += mesh.face_size(all.faces[j]), ++j) {
+      double lo_u = 1e9, hi_u = -1e9, lo_v = 1e9, hi_v = -1e9;
+      for (int t = 0; t < mesh.face_size(all.faces[j]); ++t) {
+        const double u = all.uv[q + t].x, v = 0.5 + (all.uv[q + t].y - 0.5) * 2.0;
+        lo_u = std::min(lo_u, u), hi_u = std::max(hi_u, u), lo_v = std::min(lo_v, v), hi_v = std::max(hi_v, v);
+      }
+      meeting += lo_u <= 1.0 && hi_u >= 0.0 && lo_v <= 1.0 && hi_v >= 0.0;
+    }
+    EXPECT_EQ(out.faces.size(), meeting);
+  }
+  PreviewOptions bad;
+  bad.aspect = 0.0;
+  expect_invalid([&] { decal_preview(mesh, polar, bad); }, "decal aspect must be finite and > 0");
 }
 
 }  // namespace

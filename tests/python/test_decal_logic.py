@@ -168,3 +168,22 @@ def test_fan_triangles_mixed_faces():
     tris = decal_compute.fan_triangles(np.array([3, 4, 5]))
     assert tris.tolist() == [[0, 1, 2], [3, 4, 5], [3, 5, 6], [7, 8, 9], [7, 9, 10], [7, 10, 11]]
     assert decal_compute.fan_triangles(np.array([4, 4])).tolist() == [[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]]
+
+
+def test_preview_shows_what_the_stamp_writes():
+    # A bumpy, non-square, rotated decal: the preview's faces and UVs are the stamp's.
+    positions, offsets, corners = grid(30, 30, 0.1, quads=True)
+    positions = positions.copy()
+    positions[:, 2] = 0.2 * np.sin(2 * positions[:, 0]) * np.cos(3 * positions[:, 1])
+    arrays = core.MeshArrays(positions, offsets, corners)
+    cache = core.MeshCache()
+    placer = decal_compute.Placer(cache, arrays, key="bumps")
+    for mirror in (False, True):
+        shape = decal_compute.DecalShape(size=1.2, aspect=0.6, rotation=0.7, up=(0.0, 1.0, 0.3), mirror=mirror)
+        preview = placer.update((1.4, 1.6, 0.5), shape)
+        source = decal_compute.resolve_source(placer.entry, point=(1.4, 1.6, 0.5))
+        stamp = decal_compute.compute_patch(placer.entry, source, shape)
+        np.testing.assert_array_equal(preview.patch.faces, stamp.faces)
+        np.testing.assert_allclose(preview.uv, stamp.uv, atol=1e-6)
+        lifted = positions[corners[stamp.corners]]
+        np.testing.assert_allclose(np.linalg.norm(preview.positions - lifted, axis=1), 1.2e-3, rtol=1e-3)

@@ -46,4 +46,30 @@ struct FaceDistortion {
 FaceDistortion face_distortion(const Mesh& mesh, const DecalUV& uv, const PolarCoordinates& polar,
                                const DecalOptions& options);
 
+/// How a live preview shows a decal (see `decal_preview`).
+struct PreviewOptions {
+  double size = 1.0;       // world size of the decal's long side
+  double rotation = 0.0;   // as DecalOptions::rotation (a mirrored caller negates it)
+  double aspect = 1.0;     // width / height of the image
+  bool mirror = false;     // flip u (the surface is seen mirrored)
+  double margin = 0.05;    // relative: folded faces count only this near the rectangle
+  double lift = 0.0;       // world offset of the drawn corners along their face's normal
+};
+
+/// What a live preview draws, in one pass over the decal's faces.
+struct DecalPreview {
+  std::vector<int> faces;             // covered faces meeting the rectangle, sorted
+  std::vector<glm::vec2> uv;          // per corner of those faces; the rectangle is [0, 1]^2
+  std::vector<glm::vec3> positions;   // per corner: its vertex, lifted along the face's normal
+  std::vector<int> triangles;         // 3 per triangle, indices into uv/positions (a fan per face)
+};
+
+/// The decal's rectangle (long side `size`, width / height `aspect`) on the faces
+/// that `decal_uv` covers and whose UV box meets [0, 1]^2; a folded face only
+/// within `margin` of it (beyond a cut locus it could wrap around the image).
+/// Corners are lifted by `lift` along their face's normal, on the side of the
+/// normal at the source. The same faces and UVs as the add-on's stamp, without σ.
+/// \throws InvalidInput as decal_uv, or if aspect <= 0 or lift is not finite.
+DecalPreview decal_preview(const Mesh& mesh, const PolarCoordinates& polar, const PreviewOptions& options);
+
 }  // namespace dgpc
