@@ -26,9 +26,13 @@ def untouched(mesh, layer="Decal"):
 # === The operator and stamping.stamp_object.
 
 def test_empty_uv_layer_name(scene):
+    from dgpc_decal import core, stamping
+
     obj = grid_object(n=2)
-    with pytest.raises(RuntimeError, match="the UV layer name is empty"):
-        stamp(size=1.0, base="CURSOR", uv_layer="")
+    # The scripts' path needs a name; the operator's empty uv_layer lets the decal stack
+    # choose (issue 10: tests/blender/test_stack.py).
+    with pytest.raises(ValueError, match="the UV layer name is empty"):
+        stamping.stamp_object(obj, stamping.StampRequest(core.StampSettings(size=1.0), uv_layer="", base="CURSOR"))
     assert len(obj.data.uv_layers) == 0
 
 
@@ -78,12 +82,12 @@ def test_a_ninth_uv_map_is_refused(scene):
 
 
 def test_unexpected_errors_are_reported_not_raised(scene, monkeypatch):
-    from dgpc_decal import stamping
+    from dgpc_decal import stack
 
-    def broken(obj, request, context=None):
+    def broken(*args, **kwargs):
         raise KeyError("boom")
 
-    monkeypatch.setattr(stamping, "stamp_object", broken)
+    monkeypatch.setattr(stack, "stamp", broken)  # what the operator calls (issue 10: the decal stack)
     grid_object(n=2)
     with pytest.raises(RuntimeError, match="dgpc: unexpected error: KeyError: 'boom'"):
         stamp(size=1.0, base="CURSOR")
