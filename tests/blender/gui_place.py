@@ -20,7 +20,12 @@ import traceback
 import bpy
 
 ADDON_PATH = os.environ.get("DGPC_ADDON_PATH", "")
-sys.path.insert(0, ADDON_PATH)
+# DGPC_ADDON_ZIP: install the legacy zip as Preferences > Install does, into the
+# throw-away user folder BLENDER_USER_SCRIPTS names (never the machine's own).
+ADDON_ZIP = os.environ.get("DGPC_ADDON_ZIP", "")
+if not (ADDON_ZIP and os.path.isfile(ADDON_ZIP)):
+    ADDON_ZIP = ""
+    sys.path.insert(0, ADDON_PATH)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 SHOTS = sys.argv[sys.argv.index("--") + 1] if "--" in sys.argv and len(sys.argv) > sys.argv.index("--") + 1 else None
 
@@ -242,6 +247,27 @@ def run():
     check("edit moves that decal", len(plane.dgpc.decals) == 3 and np.allclose(d.anchor_point[:2], (0.9, 0.9), atol=0.06),
           f"{tuple(d.anchor_point)}")
 
+    # === Reorder with the list's arrow, subdivide, re-apply: the decals stay where they were
+    anchors = [tuple(np.round(d.anchor_point, 6)) for d in plane.dgpc.decals]
+    plane.dgpc.active_index = 0
+    with override():
+        bpy.ops.dgpc.move_decal("INVOKE_DEFAULT", direction="UP")
+    yield 0.2
+    plane = bpy.data.objects["Plane"]
+    names = [d.image.name for d in plane.dgpc.decals]
+    check("move up puts the decal over the next one", names == ["Green", "Arrow", "Orange"], str(names))
+    with override():
+        bpy.ops.object.mode_set(mode="EDIT")
+        bpy.ops.mesh.select_all(action="SELECT")
+        bpy.ops.mesh.subdivide(number_cuts=1)
+        bpy.ops.object.mode_set(mode="OBJECT")
+        result = bpy.ops.dgpc.reapply_decals("INVOKE_DEFAULT")
+    yield 0.3
+    plane = bpy.data.objects["Plane"]
+    after = [tuple(np.round(d.anchor_point, 6)) for d in plane.dgpc.decals]
+    check("re-apply after a subdivision keeps the decals in place", result == {"FINISHED"} and
+          sorted(after) == sorted(anchors) and len(plane.data.polygons) == 4 * 1600, str(result))
+
     # === Screenshot: three decals on a subdivided Suzanne in Material Preview
     if SHOTS:
         yield from suzanne_stack()
@@ -307,7 +333,15 @@ def driver():
         nonlocal gen
         try:
             if gen is None:
+                if ADDON_ZIP:
+                    user = os.environ.get("BLENDER_USER_SCRIPTS", "")
+                    if not user.startswith(os.path.dirname(os.path.dirname(ADDON_ZIP))):
+                        print("gui_place: DGPC_ADDON_ZIP needs BLENDER_USER_SCRIPTS inside the build folder", flush=True)
+                        os._exit(1)
+                    result = bpy.ops.preferences.addon_install(filepath=ADDON_ZIP, overwrite=True)
+                    check("installed from the zip", result == {"FINISHED"}, ADDON_ZIP)
                 addon_utils.enable("dgpc_decal", default_set=False)
+                check("add-on enabled", hasattr(bpy.ops.dgpc, "place_decal"))
                 gen = run()
             return next(gen)
         except StopIteration:
