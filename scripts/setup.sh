@@ -5,7 +5,8 @@ set -euo pipefail
 
 packages=(g++ make cmake pkg-config libglm-dev libgtest-dev libtinyobjloader-dev
           python3-dev python3-numpy python3-pytest python3-venv pybind11-dev blender libcgal-dev
-          libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libsm6 libgl1 libegl1)  # last line: bpy headless
+          libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libsm6 libgl1 libegl1  # bpy headless
+          xvfb xauth libgl1-mesa-dri)  # the GUI test: Blender 3.4 under Xvfb with Mesa's software OpenGL
 packages+=(clang-14 libclang-rt-14-dev llvm-14)  # scripts/sanitize.sh: ASan, UBSan, libFuzzer, llvm-symbolizer
 missing=()
 for p in "${packages[@]}"; do
