@@ -10,6 +10,8 @@ add_library(dgpc STATIC
   src/sources.cpp
   src/uv.cpp
   src/nearest.cpp
+  src/mesh_update.cpp
+  src/resample.cpp
 )
 target_include_directories(dgpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(dgpc PUBLIC cxx_std_17)

@@ -10,6 +10,7 @@ add_executable(dgpc_tests
   native/uv_test.cpp
   native/exp_map_test.cpp
   native/atan2_pair_test.cpp
+  native/resample_test.cpp
 )
 # Real meshes fetched by scripts/fetch_meshes.sh; tests skip when they are absent.
 set(DGPC_MESH_DIR "${PROJECT_SOURCE_DIR}/.cache/meshes" CACHE PATH "Folder of real test meshes")

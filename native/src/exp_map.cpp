@@ -62,6 +62,11 @@ glm::dvec3 ExpMapSolver::normal(int node) {
 
 PolarCoordinates ExpMapSolver::compute(const Source& source, const GeodesicPolarOptions& options) {
   detail::validate_options(options);
+  fans_.sync();  // vertices moved by Mesh::update_positions
+  if (normals_revision_ != mesh_.geometry_revision()) {
+    std::fill(has_normal_.begin(), has_normal_.end(), 0);
+    normals_revision_ = mesh_.geometry_revision();
+  }
   for (const int node : touched_) nodes_[node] = NodeState{};
   touched_.clear();
   heap_.clear();

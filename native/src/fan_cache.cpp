@@ -1,5 +1,7 @@
 #include "dgpc/detail/fan_cache.h"
 
+#include <algorithm>
+
 #include <glm/geometric.hpp>
 
 namespace dgpc::detail {
@@ -40,6 +42,37 @@ void FanCache::build(int node, Entry& e) {
   e.tri_count = static_cast<int>(triangles_.size()) - e.tri_begin;
   e.quad_count = static_cast<int>(quads_.size()) - e.quad_begin;
   e.poly_count = static_cast<int>(polygons_.size()) - e.poly_begin;
+}
+
+// A moved vertex changes the records of every node on its faces. Dropped records
+// stay in the arrays until they outnumber the live ones; then all are dropped
+// and rebuilt lazily, so the arrays stay within twice what is in use.
+void FanCache::sync_moved() {
+  const Mesh& m = mesh_;
+  moved_scratch_.clear();
+  bool dropped_all = !m.moved_since(revision_, moved_scratch_);
+  if (!dropped_all) {
+    for (const int v : moved_scratch_)
+      for (const int* c = m.vertex_corners_begin(v); c < m.vertex_corners_end(v); ++c) {
+        const int f = m.corner_face(*c);
+        for (int w = m.face_begin(f); w < m.face_end(f); ++w) {
+          Entry& e = entries_[m.corner_node(w)];
+          if (e.tri_begin < 0) continue;
+          stale_ += static_cast<size_t>(e.tri_count + e.quad_count) + static_cast<size_t>(e.poly_count) / 4;
+          e = Entry{};
+        }
+      }
+    const size_t live = triangles_.size() + quads_.size() + polygons_.size() / 4;
+    dropped_all = stale_ > (size_t{1} << 15) && 2 * stale_ > live;
+  }
+  if (dropped_all) {
+    std::fill(entries_.begin(), entries_.end(), Entry{});
+    triangles_.clear();
+    quads_.clear();
+    polygons_.clear();
+    stale_ = 0;
+  }
+  revision_ = m.geometry_revision();
 }
 
 }  // namespace dgpc::detail

@@ -280,6 +280,7 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
   detail::validate_options(options);
 
   reset();
+  fans_.sync();  // vertices moved by Mesh::update_positions
   max_distance_ = options.max_distance;
   cover_faces_ = options.cover_faces;
   const detail::LocalMap map = detail::build_local_map(mesh_, source, options);

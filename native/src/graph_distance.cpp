@@ -20,6 +20,7 @@ GraphDistances GraphDistanceSolver::compute(int source_vertex, double max_distan
     throw InvalidInput("source vertex " + std::to_string(source_vertex) + " is out of range for " +
                        std::to_string(mesh_.n_vertices()) + " vertices");
   if (!(max_distance > 0.0)) throw InvalidInput("max_distance must be > 0");
+  fans_.sync();  // vertices moved by Mesh::update_positions
   for (const int node : touched_) distance_[node] = kInfinity;
   touched_.clear();
   heap_.clear();

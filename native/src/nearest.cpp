@@ -97,6 +97,21 @@ void vertex_box(const Mesh& mesh, int f, glm::dvec3& lo, glm::dvec3& hi) {
   }
 }
 
+// The box that holds every point visit_face can return for face f: a polygon's
+// nearest point may be lifted into its best-fit plane, so its vertices' box grows
+// by their largest offset from that plane (zero when flat).
+void face_box(const Mesh& mesh, int f, glm::dvec3& lo, glm::dvec3& hi) {
+  vertex_box(mesh, f, lo, hi);
+  if (mesh.face_size(f) <= 3) return;
+  const detail::PolygonFrame plane = detail::polygon_frame(mesh, f);
+  double offset = 0.0;
+  for (int c = mesh.face_begin(f); c < mesh.face_end(f) && !plane.degenerate(); ++c)
+    offset = std::max(offset, std::abs(glm::dot(mesh.position(mesh.corner_vertex(c)) - plane.origin, plane.normal)));
+  offset *= 1.0 + 1e-9;
+  lo -= glm::dvec3(offset);
+  hi += glm::dvec3(offset);
+}
+
 void check_query(const glm::dvec3& query, double snap_tolerance) {
   if (!(std::isfinite(query.x) && std::isfinite(query.y) && std::isfinite(query.z)))
     throw InvalidInput("query point is not finite");
@@ -163,18 +178,7 @@ SurfaceLocator::SurfaceLocator(const Mesh& mesh) : mesh_(mesh) {
   glm::dvec3 box_lo(std::numeric_limits<double>::infinity()), box_hi(-std::numeric_limits<double>::infinity());
   double extent_sum = 0.0;
   for (int f = 0; f < nf; ++f) {
-    vertex_box(mesh, f, lo[f], hi[f]);
-    if (mesh.face_size(f) > 3) {
-      // A polygon's nearest point may be lifted into its best-fit plane: the box
-      // grows by the vertices' largest offset from that plane (zero when flat).
-      const detail::PolygonFrame plane = detail::polygon_frame(mesh, f);
-      double offset = 0.0;
-      for (int c = mesh.face_begin(f); c < mesh.face_end(f) && !plane.degenerate(); ++c)
-        offset = std::max(offset, std::abs(glm::dot(mesh.position(mesh.corner_vertex(c)) - plane.origin, plane.normal)));
-      offset *= 1.0 + 1e-9;
-      lo[f] -= glm::dvec3(offset);
-      hi[f] += glm::dvec3(offset);
-    }
+    face_box(mesh, f, lo[f], hi[f]);
     box_lo = glm::min(box_lo, lo[f]);
     box_hi = glm::max(box_hi, hi[f]);
     const glm::dvec3 d = hi[f] - lo[f];
@@ -203,6 +207,50 @@ SurfaceLocator::SurfaceLocator(const Mesh& mesh) : mesh_(mesh) {
   cell_faces_.resize(cell_offsets_[n_cells]);
   std::vector<int> fill(cell_offsets_.begin(), cell_offsets_.end() - 1);
   for (int f = 0; f < nf; ++f) for_cells(f, [&](size_t cell) { cell_faces_[fill[cell]++] = f; });
+  revision_ = mesh.geometry_revision();
+}
+
+size_t SurfaceLocator::cell_index(const glm::dvec3& p, int k) const {
+  return static_cast<size_t>(std::clamp(static_cast<int>(std::clamp((p[k] - origin_[k]) / cell_, -1.0, 1e9)), 0,
+                                        dims_[k] - 1));
+}
+
+// After Mesh::update_positions: each face at a moved vertex is added to the cells
+// its box overlaps now. Cells that still list it from before are harmless (they
+// only offer a face whose true distance is measured), so nothing is removed and
+// the grid is not rebuilt; the grid's extent stays, boxes beyond it clamp onto
+// its outer cells as at construction.
+void SurfaceLocator::refresh() const {
+  std::lock_guard<std::mutex> lock(refresh_mutex_);
+  const std::uint64_t now = mesh_.geometry_revision();
+  if (revision_.load() == now) return;
+  moved_scratch_.clear();
+  std::vector<int> faces;
+  if (mesh_.moved_since(revision_.load(), moved_scratch_)) {
+    for (const int v : moved_scratch_)
+      for (const int* c = mesh_.vertex_corners_begin(v); c < mesh_.vertex_corners_end(v); ++c)
+        faces.push_back(mesh_.corner_face(*c));
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  } else {
+    faces.resize(mesh_.n_faces());
+    for (int f = 0; f < mesh_.n_faces(); ++f) faces[f] = f;
+  }
+  for (const int f : faces) {
+    glm::dvec3 lo, hi;
+    face_box(mesh_, f, lo, hi);
+    for (size_t z = cell_index(lo, 2); z <= cell_index(hi, 2); ++z)
+      for (size_t y = cell_index(lo, 1); y <= cell_index(hi, 1); ++y)
+        for (size_t x = cell_index(lo, 0); x <= cell_index(hi, 0); ++x) {
+          const size_t cell = (z * dims_[1] + y) * dims_[0] + x;
+          const int* b = cell_faces_.data() + cell_offsets_[cell];
+          const int* e = cell_faces_.data() + cell_offsets_[cell + 1];
+          if (std::binary_search(b, e, f)) continue;  // listed from construction (in face order)
+          std::vector<int>& extra = extra_faces_[cell];
+          if (std::find(extra.begin(), extra.end(), f) == extra.end()) extra.push_back(f);
+        }
+  }
+  revision_.store(now, std::memory_order_release);
 }
 
 // Shells of cells around the query's cell, nearest first: a cell k shells away
@@ -210,6 +258,7 @@ SurfaceLocator::SurfaceLocator(const Mesh& mesh) : mesh_(mesh) {
 // the grid and is clamped onto it), so the search stops once that exceeds the best.
 SurfacePoint SurfaceLocator::nearest(const glm::dvec3& query, double snap_tolerance) const {
   check_query(query, snap_tolerance);
+  if (revision_.load(std::memory_order_acquire) != mesh_.geometry_revision()) refresh();
   int start[3];
   for (int k = 0; k < 3; ++k)
     start[k] = static_cast<int>(std::clamp((query[k] - origin_[k]) / cell_, 0.0, static_cast<double>(dims_[k] - 1)));
@@ -229,6 +278,11 @@ SurfacePoint SurfaceLocator::nearest(const glm::dvec3& query, double snap_tolera
           const size_t cell = (static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x;
           for (int k = cell_offsets_[cell]; k < cell_offsets_[cell + 1]; ++k)
             visit_face(mesh_, cell_faces_[k], query, best, best2);
+          if (!extra_faces_.empty()) {
+            const auto it = extra_faces_.find(cell);
+            if (it != extra_faces_.end())
+              for (const int f : it->second) visit_face(mesh_, f, query, best, best2);
+          }
         }
       }
     }
@@ -236,5 +290,16 @@ SurfacePoint SurfaceLocator::nearest(const glm::dvec3& query, double snap_tolera
   return finish(mesh_, best, best2, snap_tolerance);
 }
 
+
+glm::dvec3 closest_point_on_face(const Mesh& mesh, int f, const glm::dvec3& query) {
+  if (f < 0 || f >= mesh.n_faces())
+    throw InvalidInput("face " + std::to_string(f) + " is out of range for " + std::to_string(mesh.n_faces()) +
+                       " faces");
+  SurfacePoint best;
+  best.face = std::numeric_limits<int>::max();
+  double best2 = std::numeric_limits<double>::infinity();
+  visit_face(mesh, f, query, best, best2);
+  return best.point;
+}
 
 }  // namespace dgpc

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -45,6 +46,7 @@ class ExpMapSolver {
   std::vector<NodeState> nodes_;
   std::vector<glm::dvec3> normals_;
   std::vector<char> has_normal_;
+  std::uint64_t normals_revision_ = 0;  // mesh geometry normals_ was computed on
   std::vector<int> touched_;
   std::vector<char> mark_;
   detail::IndexedHeap heap_;

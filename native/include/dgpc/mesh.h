@@ -105,6 +105,20 @@ class Mesh {
   /// (its length is twice the area for planar faces).
   glm::dvec3 face_normal(int f) const;
 
+  // === Moving vertices (topology unchanged)
+  /// Moves vertex indices[k] to positions[k] (a later entry wins for a repeated
+  /// index) and refreshes only what depends on them: the longest-edge lengths of
+  /// the nodes around them here; the fan records of solvers and the cells of
+  /// SurfaceLocators built on this mesh on their next query. Costs what it touches.
+  /// \throws InvalidInput naming the entry for: sizes that differ, an index out of
+  ///   range, a non-finite coordinate or one beyond 1e60. Nothing moves then.
+  void update_positions(const std::vector<int>& indices, const std::vector<glm::dvec3>& positions);
+  /// Grows by one per vertex moved by update_positions; caches compare it with theirs.
+  std::uint64_t geometry_revision() const { return moved_base_ + moved_log_.size(); }
+  /// Appends the vertices moved after revision `since` to `out` (with repeats).
+  /// False when those are no longer recorded: the caller must refresh everything.
+  bool moved_since(std::uint64_t since, std::vector<int>& out) const;
+
  private:
   void validate_input() const;
   void build_corner_tables();
@@ -131,6 +145,9 @@ class Mesh {
   std::vector<double> node_max_edge_;
 
   MeshDefects defects_;
+
+  std::vector<int> moved_log_;      // vertices moved by update_positions, oldest first
+  std::uint64_t moved_base_ = 0;    // revision of moved_log_[0]
 };
 
 }  // namespace dgpc

@@ -6,6 +6,7 @@
 // or square roots are read for them afterwards. Building lazily keeps the Mesh
 // cheap to construct and a local query's cost proportional to what it touches.
 
+#include <cstdint>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -39,7 +40,14 @@ struct FanQuad {
 
 class FanCache {
  public:
-  explicit FanCache(const Mesh& mesh) : mesh_(mesh), entries_(mesh.n_nodes()) {}
+  explicit FanCache(const Mesh& mesh)
+      : mesh_(mesh), entries_(mesh.n_nodes()), revision_(mesh.geometry_revision()) {}
+
+  /// Drops the records of nodes whose faces moved since the last call
+  /// (Mesh::update_positions); call at the start of each query.
+  void sync() {
+    if (revision_ != mesh_.geometry_revision()) sync_moved();
+  }
 
   struct Span {
     const FanTriangle* tri_begin;
@@ -84,12 +92,16 @@ class FanCache {
   };
 
   void build(int node, Entry& e);
+  void sync_moved();
 
   const Mesh& mesh_;
   std::vector<Entry> entries_;
   std::vector<FanTriangle> triangles_;
   std::vector<FanQuad> quads_;
   std::vector<int> polygons_;
+  std::uint64_t revision_ = 0;     // mesh geometry the records describe
+  size_t stale_ = 0;               // records of dropped entries still in the arrays
+  std::vector<int> moved_scratch_;
 };
 
 /// Calls f(neighbour, length) for each face edge at `node`: both edges of each

@@ -1,0 +1,69 @@
+// Mesh::update_positions: moving vertices without rebuilding the mesh (kept apart
+// from mesh.cpp's construction code).
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "dgpc/errors.h"
+#include "dgpc/mesh.h"
+
+namespace dgpc {
+
+void Mesh::update_positions(const std::vector<int>& indices, const std::vector<glm::dvec3>& positions) {
+  if (indices.size() != positions.size())
+    throw InvalidInput("update_positions: " + std::to_string(indices.size()) + " indices but " +
+                       std::to_string(positions.size()) + " positions");
+  // === Validate everything first, so that a bad entry moves nothing.
+  for (size_t k = 0; k < indices.size(); ++k) {
+    const int v = indices[k];
+    if (v < 0 || v >= n_vertices())
+      throw InvalidInput("update_positions: entry " + std::to_string(k) + ": vertex " + std::to_string(v) +
+                         " is out of range [0, " + std::to_string(n_vertices()) + ")");
+    for (int a = 0; a < 3; ++a)
+      if (!(std::abs(positions[k][a]) <= 1e60))
+        throw InvalidInput("update_positions: entry " + std::to_string(k) + " (vertex " + std::to_string(v) +
+                           ") has a non-finite coordinate or one beyond 1e60");
+  }
+  for (size_t k = 0; k < indices.size(); ++k) positions_[indices[k]] = positions[k];
+
+  // === Longest edge of every node on a moved vertex's faces (a superset of the
+  // nodes with an edge to it), measured again from its own fan.
+  for (const int v : indices)
+    for (const int* c = vertex_corners_begin(v); c < vertex_corners_end(v); ++c) {
+      const int f = corner_face_[*c];
+      for (int w = face_offsets_[f]; w < face_offsets_[f + 1]; ++w) {
+        const int node = corner_node_[w];
+        double longest = 0.0;
+        for (int k = node_corner_offsets_[node]; k < node_corner_offsets_[node + 1]; ++k) {
+          const int u = node_corners_[k];
+          const glm::dvec3& p = positions_[face_vertices_[u]];
+          longest = std::max({longest, glm::length(positions_[face_vertices_[next_corner(u)]] - p),
+                              glm::length(positions_[face_vertices_[prev_corner(u)]] - p)});
+        }
+        node_max_edge_[node] = longest;
+      }
+    }
+
+  // === The log caches read. It is dropped when it would outgrow the mesh; a
+  // cache that has not caught up by then refreshes everything once.
+  const size_t cap = std::max<size_t>(size_t{1} << 16, static_cast<size_t>(n_vertices()));
+  if (moved_log_.size() + indices.size() > cap) {
+    moved_base_ += moved_log_.size();
+    moved_log_.clear();
+  }
+  if (indices.size() > cap) {
+    moved_base_ += indices.size();  // too many to record: everyone refreshes
+    return;
+  }
+  moved_log_.insert(moved_log_.end(), indices.begin(), indices.end());
+}
+
+bool Mesh::moved_since(std::uint64_t since, std::vector<int>& out) const {
+  if (since < moved_base_ || since > geometry_revision()) return false;
+  out.insert(out.end(), moved_log_.begin() + static_cast<std::ptrdiff_t>(since - moved_base_), moved_log_.end());
+  return true;
+}
+
+}  // namespace dgpc
