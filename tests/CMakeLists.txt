@@ -22,6 +22,7 @@ gtest_discover_tests(dgpc_tests DISCOVERY_TIMEOUT 60)
 
 if(DGPC_BUILD_CLI)
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:dgpc_cli>)
+  add_test(NAME cli_relax COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/relax_test.sh $<TARGET_FILE:dgpc_cli>)
 endif()
 
 if(DGPC_BUILD_PYTHON)

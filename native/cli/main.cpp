@@ -3,12 +3,19 @@
 //   dgpc polar MESH (--vertex K | --edge A B T | --face F X Y Z) [--direction X Y Z]
 //              [--radius R] [--eps E] [--repeat N] [--strict]
 //   dgpc info MESH [--strict]
+//   dgpc relax MESH (--vertex K | --edge A B T | --face F X Y Z) --radius R [--beta B]
+//              [--iterations N] [--passes M] [--reproject original|previous] --output OUT.(obj|off)
 //
 // polar: stdout gets `index<TAB>r<TAB>theta` per reached vertex (17 significant
 // digits); the last stderr line is `reached=N popped=M step_ratio=R ms=T`, T the
 // median compute time over the repeats (file reading and adjacency excluded).
+// relax: the paper's local resampling (Section 5.4) around the source; OUT gets the
+// whole mesh, same vertex order and faces, coordinates in %.17g; the last stderr line
+// is `moved=N kept=M min_angle_before=A min_angle_after=B max_surface_distance=D ms=T`
+// (angles in degrees, D in mesh units, T the resampling's time).
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -21,13 +28,16 @@
 #include "dgpc/geodesic_polar.h"
 #include "dgpc/mesh.h"
 #include "dgpc/mesh_io.h"
+#include "dgpc/resample.h"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: dgpc polar MESH (--vertex K | --edge A B T | --face F X Y Z) [--direction X Y Z]\n"
     "                  [--radius R] [--eps E] [--repeat N] [--strict]\n"
-    "       dgpc info MESH [--strict]\n";
+    "       dgpc info MESH [--strict]\n"
+    "       dgpc relax MESH (--vertex K | --edge A B T | --face F X Y Z) --radius R [--beta B]\n"
+    "                  [--iterations N] [--passes M] [--reproject original|previous] --output OUT.(obj|off)\n";
 
 struct UsageError {
   std::string what;
@@ -168,6 +178,97 @@ int run_info(Args& args) {
   return 0;
 }
 
+// === dgpc relax
+std::string lower_extension(const std::string& path) {
+  const size_t dot = path.find_last_of('.');
+  std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// The whole mesh, in its own vertex and face order, as OBJ or OFF (by extension).
+void write_mesh(const dgpc::Mesh& mesh, const std::string& path) {
+  const bool off = lower_extension(path) == "off";
+  std::FILE* file = std::fopen(path.c_str(), "wb");
+  if (!file) throw dgpc::InvalidInput("cannot write '" + path + "'");
+  std::string out;
+  char line[128];
+  if (off) out += "OFF\n" + std::to_string(mesh.n_vertices()) + " " + std::to_string(mesh.n_faces()) + " 0\n";
+  for (int v = 0; v < mesh.n_vertices(); ++v) {
+    const glm::dvec3& p = mesh.position(v);
+    out.append(line, std::snprintf(line, sizeof line, off ? "%.17g %.17g %.17g\n" : "v %.17g %.17g %.17g\n", p.x, p.y, p.z));
+  }
+  for (int f = 0; f < mesh.n_faces(); ++f) {
+    out += off ? std::to_string(mesh.face_size(f)) : std::string("f");
+    for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c)
+      out += " " + std::to_string(mesh.corner_vertex(c) + (off ? 0 : 1));
+    out += "\n";
+  }
+  const bool ok = std::fwrite(out.data(), 1, out.size(), file) == out.size();
+  if (std::fclose(file) != 0 || !ok) throw dgpc::InvalidInput("cannot write '" + path + "'");
+}
+
+int run_relax(Args& args) {
+  const std::string path = args.next("MESH");
+  std::optional<dgpc::Source> source;
+  dgpc::RelaxOptions options;
+  bool has_radius = false;
+  std::string output;
+  auto set_source = [&](const dgpc::Source& s) {
+    if (source) throw UsageError{"give exactly one of --vertex, --edge, --face"};
+    source = s;
+  };
+  while (!args.done()) {
+    const std::string opt = args.next("option");
+    if (opt == "--vertex") {
+      set_source(dgpc::Source::at_vertex(args.integer(opt)));
+    } else if (opt == "--edge") {
+      const int a = args.integer(opt), b = args.integer(opt);
+      set_source(dgpc::Source::on_edge(a, b, args.number(opt)));
+    } else if (opt == "--face") {
+      const int f = args.integer(opt);
+      const double x = args.number(opt), y = args.number(opt), z = args.number(opt);
+      set_source(dgpc::Source::on_face(f, {x, y, z}));
+    } else if (opt == "--radius") {
+      options.radius = args.number(opt);
+      has_radius = true;
+    } else if (opt == "--beta") {
+      options.beta = args.number(opt);
+    } else if (opt == "--iterations") {
+      options.iterations = args.integer(opt);
+    } else if (opt == "--passes") {
+      options.passes = args.integer(opt);
+    } else if (opt == "--reproject") {
+      const std::string mode = args.next("value for --reproject");
+      if (mode == "original") options.reproject = dgpc::Reproject::Original;
+      else if (mode == "previous") options.reproject = dgpc::Reproject::Previous;
+      else throw UsageError{"--reproject expects original or previous, got '" + mode + "'"};
+    } else if (opt == "--output") {
+      output = args.next("value for --output");
+    } else {
+      throw UsageError{"unknown option '" + opt + "'"};
+    }
+  }
+  if (!source) throw UsageError{"give one of --vertex K, --edge A B T, --face F X Y Z"};
+  if (!has_radius) throw UsageError{"relax needs --radius R"};
+  if (output.empty()) throw UsageError{"relax needs --output OUT.obj or OUT.off"};
+  const std::string ext = lower_extension(output);
+  if (ext != "obj" && ext != "off") throw UsageError{"--output must end in .obj or .off, got '" + output + "'"};
+
+  dgpc::Mesh mesh = load(path, false);
+  const auto t0 = std::chrono::steady_clock::now();
+  const dgpc::RelaxResult result = dgpc::relax(mesh, *source, options);
+  const auto t1 = std::chrono::steady_clock::now();
+  mesh.update_positions(result.vertices, result.positions);
+  write_mesh(mesh, output);
+  report_defects(mesh.defects());
+  const dgpc::RelaxStats& st = result.stats;
+  std::fprintf(stderr, "moved=%d kept=%d min_angle_before=%.6f min_angle_after=%.6f max_surface_distance=%.3g ms=%.3f\n",
+               st.moved, st.kept, st.before.min_angle, st.after.min_angle, st.max_surface_distance,
+               std::chrono::duration<double, std::milli>(t1 - t0).count());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -176,6 +277,7 @@ int main(int argc, char** argv) {
     const std::string command = args.next("command");
     if (command == "polar") return run_polar(args);
     if (command == "info") return run_info(args);
+    if (command == "relax") return run_relax(args);
     if (command == "-h" || command == "--help") {
       std::fputs(kUsage, stdout);
       return 0;

@@ -109,6 +109,7 @@ bool is_mesh_boundary(const Mesh& m, int v) {
 struct PassOutput {
   std::vector<int> disk;  // vertices with r <= radius
   std::vector<int> faces;  // faces with a vertex in the disk
+  std::vector<int> measured;  // those with a vertex that is not fixed
   std::vector<int> reached;
   std::vector<int> moved;
   std::vector<glm::dvec3> positions;
@@ -202,6 +203,15 @@ PassOutput run_pass(const Mesh& m, GeodesicPolarSolver& polar, const Source& sou
     status[k] = fixed ? kFixed : folded ? kFolded : kFree;
     if (fixed) ++out.fixed;
     else if (folded) ++out.foldovers;
+  }
+  // The faces measured: those with a vertex that was free to move.
+  for (const int f : out.faces) {
+    bool movable = false;
+    for (int c = m.face_begin(f); c < m.face_end(f) && !movable; ++c) {
+      const int s = slot[m.corner_vertex(c)];
+      movable = s >= 0 && in_disk[s] && status[s] != kFixed;
+    }
+    if (movable) out.measured.push_back(f);
   }
 
   // Neighbours of the free vertices: their fan is one closed, consistently
@@ -437,7 +447,7 @@ RelaxResult RelaxSolver::compute(const Source& source, const RelaxOptions& optio
   st.fixed = first.fixed;
   st.foldovers = first.foldovers;
   st.outside = first.outside;
-  const std::vector<int> faces = first.faces;
+  const std::vector<int> faces = first.measured;
 
   if (options.passes == 1) {
     // Sorted by vertex (the disk is in vertex order already).

@@ -59,7 +59,7 @@ struct RelaxStats {
   int fixed = 0;            // disk boundary, mesh boundary or cut, split vertex, not movable
   int foldovers = 0;        // on a folded face of the 2D image, or mapped into one
   int outside = 0;          // smoothed 2D point in no face's image
-  FaceQuality before;       // faces with a vertex in the disk, input positions
+  FaceQuality before;       // faces with a vertex in the disk that is not fixed, input positions
   FaceQuality after;        // the same faces, new positions
   double max_surface_distance = 0.0;   // moved vertices to the input surface, mesh units
   double mean_surface_distance = 0.0;
