@@ -19,6 +19,7 @@
 #include "dgpc/graph_distance.h"
 #include "dgpc/mesh.h"
 #include "dgpc/nearest.h"
+#include "dgpc/resample.h"
 #include "dgpc/uv.h"
 #include "numpy_input.h"
 
@@ -140,14 +141,128 @@ py::dict surface_point_dict(const dgpc::SurfacePoint& s) {
   return out;
 }
 
+// === Local resampling (issue 11): relax() and RelaxSolver, Mesh.update_positions.
+using LockedRelax = Locked<dgpc::RelaxSolver>;
+
+py::array_t<double> vec3_rows(const std::vector<glm::dvec3>& v) {
+  py::array_t<double> out({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}});
+  static_assert(sizeof(glm::dvec3) == 3 * sizeof(double), "dvec3 is three packed doubles");
+  if (!v.empty()) std::memcpy(out.mutable_data(), v.data(), v.size() * sizeof(glm::dvec3));
+  return out;
+}
+
+py::dict quality_dict(const dgpc::FaceQuality& q) {
+  return py::dict("faces"_a = q.faces, "triangles"_a = q.triangles, "min_angle"_a = q.min_angle,
+                  "mean_min_angle"_a = q.mean_min_angle, "min_radius_ratio"_a = q.min_radius_ratio,
+                  "mean_radius_ratio"_a = q.mean_radius_ratio, "max_angle_deviation"_a = q.max_angle_deviation);
+}
+
+py::dict relax_dict(const dgpc::RelaxResult& r) {
+  const dgpc::RelaxStats& st = r.stats;
+  return py::dict("vertices"_a = array_of(r.vertices), "positions"_a = vec3_rows(r.positions), "moved"_a = st.moved,
+                  "kept"_a = st.kept, "disk"_a = st.disk, "fixed"_a = st.fixed, "foldovers"_a = st.foldovers,
+                  "outside"_a = st.outside, "min_angle_before"_a = st.before.min_angle,
+                  "min_angle_after"_a = st.after.min_angle, "max_surface_distance"_a = st.max_surface_distance,
+                  "mean_surface_distance"_a = st.mean_surface_distance, "before"_a = quality_dict(st.before),
+                  "after"_a = quality_dict(st.after));
+}
+
+dgpc::RelaxOptions relax_options(double max_distance, double beta, int iterations, int passes,
+                                 const std::string& reproject, const py::object& movable) {
+  dgpc::RelaxOptions o;
+  o.radius = max_distance;
+  o.beta = beta;
+  o.iterations = iterations;
+  o.passes = passes;
+  if (reproject == "original") o.reproject = dgpc::Reproject::Original;
+  else if (reproject == "previous") o.reproject = dgpc::Reproject::Previous;
+  else throw dgpc::InvalidInput("reproject must be 'original' or 'previous', got '" + reproject + "'");
+  if (!movable.is_none()) o.movable = to_indices(movable, "movable");
+  return o;
+}
+
+py::dict compute_relax(LockedRelax& locked, std::optional<long long> vertex, const py::object& edge,
+                       std::optional<long long> face, std::optional<Doubles> point, double max_distance, double beta,
+                       int iterations, int passes, const std::string& reproject, const py::object& movable) {
+  const dgpc::RelaxOptions options = relax_options(max_distance, beta, iterations, passes, reproject, movable);
+  const dgpc::Source source = make_source(vertex, edge, face, point);
+  dgpc::RelaxResult r;
+  {
+    py::gil_scoped_release release;
+    const std::lock_guard<std::mutex> lock(locked.mutex);
+    r = locked.solver.compute(source, options);
+  }
+  return relax_dict(r);
+}
+
+constexpr const char* kRelaxDoc = R"(Local resampling on the surface (paper Section 5.4, the "Magic Wand"): DGPC in the geodesic
+disk of radius max_distance around the source (vertex=K, edge=(a, b, t) or face=F with point=, as
+Solver.compute), eq. 16's Laplacian smoothing of the 2D positions (weight beta in (0, 1], `iterations`
+steps, disk and mesh boundaries fixed) and eq. 17's inverse map back onto the faces. passes > 1
+repeats it on the moved positions; reproject='original' keeps later passes on the input surface,
+'previous' on the last pass's (the paper). movable=(k,) ints: only those vertices may move.
+Does not change the mesh (apply with mesh.update_positions(r['vertices'], r['positions'])).
+Returns dict: vertices (m,) int32 and positions (m,3) of the moved vertices only; moved, kept (disk
+vertices that stayed: fixed, foldovers, outside, also given), disk; min_angle_before/after (degrees);
+max_surface_distance, mean_surface_distance (mesh units); before/after quality dicts.
+Raises ValueError on bad input.)";
+
+void def_relax(py::module_& m, py::class_<dgpc::Mesh>& mesh_class) {
+  mesh_class.def(
+      "update_positions",
+      [](dgpc::Mesh& mesh, const py::object& indices, const py::object& positions) {
+        const std::vector<int> idx = to_indices(indices, "indices");
+        const std::vector<glm::dvec3> xyz = dgpc::python::to_positions(positions);
+        mesh.update_positions(idx, xyz);
+      },
+      "indices"_a, "positions"_a,
+      R"(Moves vertex indices[k] to positions[k] ((k,) ints, (k,3) floats). Only what depends on them is
+refreshed (the solvers' fan records and locators' cells follow on their next query), so it costs
+what it touches. Not while another thread's query on this mesh runs. Raises ValueError naming the
+entry at fault; then nothing moves.)");
+  mesh_class.def_property_readonly(
+      "positions", [](const dgpc::Mesh& mesh) { return vec3_rows(mesh.positions()); }, "(n,3) float64: a copy.");
+
+  const dgpc::RelaxOptions d;
+  py::class_<LockedRelax> cls(m, "RelaxSolver", py::module_local(),
+                              "Reusable local resampling over one mesh: a dab costs what it touches (the one-shot "
+                              "relax() allocates per-mesh scratch each call). Shareable like Solver.");
+  cls.def(py::init<const dgpc::Mesh&>(), "mesh"_a, py::keep_alive<1, 2>(), "RelaxSolver over `mesh` (kept alive).");
+  cls.def("compute", &compute_relax, "vertex"_a = py::none(), "edge"_a = py::none(), "face"_a = py::none(),
+          "point"_a = py::none(), "max_distance"_a, "beta"_a = d.beta, "iterations"_a = d.iterations,
+          "passes"_a = d.passes, "reproject"_a = "original", "movable"_a = py::none(), kRelaxDoc);
+  m.def(
+      "relax",
+      [](const dgpc::Mesh& mesh, std::optional<long long> vertex, const py::object& edge, std::optional<long long> face,
+         std::optional<Doubles> point, double max_distance, double beta, int iterations, int passes,
+         const std::string& reproject, const py::object& movable) {
+        LockedRelax locked(mesh);
+        return compute_relax(locked, vertex, edge, face, point, max_distance, beta, iterations, passes, reproject,
+                             movable);
+      },
+      "mesh"_a, py::kw_only(), "vertex"_a = py::none(), "edge"_a = py::none(), "face"_a = py::none(),
+      "point"_a = py::none(), "max_distance"_a, "beta"_a = d.beta, "iterations"_a = d.iterations,
+      "passes"_a = d.passes, "reproject"_a = "original", "movable"_a = py::none(), kRelaxDoc);
+  m.def(
+      "face_quality",
+      [](const dgpc::Mesh& mesh, const py::object& faces) {
+        return quality_dict(dgpc::face_quality(mesh, to_indices(faces, "faces")));
+      },
+      "mesh"_a, "faces"_a,
+      R"(Quality of faces (k,) ints: dict of faces, triangles, min_angle and mean_min_angle (degrees, smallest
+corner angle), min/mean_radius_ratio (2 r_in / r_out over the triangles, 1 when none),
+max_angle_deviation (degrees from the regular polygon's corner angle).)");
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_dgpc, m) {
   m.doc() = "Discrete geodesic polar coordinates (Melvaer & Reimers 2012) on polygon meshes.";
   dgpc::python::translate_invalid_input();
 
-  py::class_<dgpc::Mesh>(m, "Mesh", py::module_local(), R"(A polygon mesh with its adjacency, validated once and reused across queries.)")
-      .def(py::init(&make_mesh), "positions"_a, "face_offsets"_a, "face_vertices"_a, "strict"_a = false,
+  py::class_<dgpc::Mesh> mesh_class(m, "Mesh", py::module_local(),
+                                    R"(A polygon mesh with its adjacency, validated once and reused across queries.)");
+  mesh_class.def(py::init(&make_mesh), "positions"_a, "face_offsets"_a, "face_vertices"_a, "strict"_a = false,
            R"(positions (n,3) float32 or float64; face_offsets (F+1,) and face_vertices (corners,)
 int32 or int64 in Blender's layout (loop_start + loop_total, loops.vertex_index).
 strict=True refuses tolerated defects (non-manifold edges, bow-ties, flipped faces).
@@ -300,4 +415,6 @@ and the base point there: kind 'vertex' (vertex), 'edge' (edge=(a, b, t)) or 'fa
       R"(Decal texture coordinates uv = 0.5 + (r cos(theta - rotation), r sin(theta - rotation)) / size for
 every corner of each face whose vertices were all reached (theta = 0 must be the decal's right).
 Returns dict: faces (m,), corners (c,), uv (c,2), sigma (m,) = log(area 3D / area UV), folded (m,) bool.)");
+
+  def_relax(m, mesh_class);
 }
