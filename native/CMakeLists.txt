@@ -102,7 +102,8 @@ endif()
 if(DGPC_BUILD_PYTHON AND NOT SKBUILD)
   # The add-on as Blender installs it: its Python files plus the compiled core,
   # assembled in build/addon/dgpc_decal; `addon_zip` packs the installable zip.
-  set(DGPC_ADDON_SOURCES __init__.py native.py core.py bl_compat.py bl_mesh.py stamping.py material.py render.py props.py ops.py ui.py)
+  set(DGPC_ADDON_SOURCES __init__.py native.py core.py bl_compat.py bl_mesh.py stamping.py material.py render.py props.py ops.py ui.py
+    relax.py relax_ops.py)
   set(DGPC_ADDON_DIR ${CMAKE_BINARY_DIR}/addon/dgpc_decal)
   set(_addon_outputs)
   foreach(f ${DGPC_ADDON_SOURCES})

@@ -19,21 +19,24 @@ def register():
     global _classes
     import bpy
 
+    from . import relax_ops
     from .ops import DGPC_OT_stamp_decal
     from .props import DGPC_Settings
-    from .ui import DGPC_PT_main
+    from .ui import DGPC_PT_main, DGPC_PT_relax
 
-    _classes = (DGPC_Settings, DGPC_OT_stamp_decal, DGPC_PT_main)
+    _classes = (DGPC_Settings, DGPC_OT_stamp_decal, DGPC_PT_main) + relax_ops.CLASSES + (DGPC_PT_relax,)
     for cls in _classes:
         bpy.utils.register_class(cls)
     bpy.types.Scene.dgpc = bpy.props.PointerProperty(type=DGPC_Settings)
+    bpy.types.VIEW3D_MT_edit_mesh_vertices.append(relax_ops.draw_edit_menu)
 
 
 def unregister():
     import bpy
 
-    from . import stamping
+    from . import relax_ops, stamping
 
+    bpy.types.VIEW3D_MT_edit_mesh_vertices.remove(relax_ops.draw_edit_menu)
     del bpy.types.Scene.dgpc
     for cls in reversed(_classes or ()):
         bpy.utils.unregister_class(cls)

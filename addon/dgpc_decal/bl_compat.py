@@ -111,3 +111,28 @@ def ensure_node_tree(mat):
         return False
     mat.use_nodes = True
     return True
+
+
+def read_positions(mesh, co):
+    """All vertex positions into `co` (3n float32): the 4.0+ attribute in bulk, else vertices."""
+    attr = mesh.attributes.get("position")
+    if attr is not None and attr.data_type == "FLOAT_VECTOR" and attr.domain == "POINT":
+        attr.data.foreach_get("vector", co)
+    else:
+        mesh.vertices.foreach_get("co", co)
+
+
+def write_positions(mesh, co):
+    """All vertex positions from `co` (3n float32); nothing else of the mesh changes."""
+    attr = mesh.attributes.get("position")
+    if attr is not None and attr.data_type == "FLOAT_VECTOR" and attr.domain == "POINT":
+        attr.data.foreach_set("vector", co)
+    else:
+        mesh.vertices.foreach_set("co", co)
+
+
+def uniform_color_shader():
+    """The built-in flat-colour shader for drawing in the viewport (renamed in 4.0)."""
+    import gpu
+
+    return gpu.shader.from_builtin("2D_UNIFORM_COLOR" if VERSION < (3, 4, 0) else "UNIFORM_COLOR")

@@ -167,3 +167,44 @@ def test_face_quality():
     assert q["faces"] == 2 and q["triangles"] == 2
     assert q["min_angle"] == pytest.approx(60.0, abs=1e-12)
     assert q["min_radius_ratio"] == pytest.approx(1.0, abs=1e-12)
+
+
+# === The add-on's pure logic (dgpc_decal.relax, no bpy)
+
+def test_addon_session_world_space_and_selection_disk():
+    from dgpc_decal import relax
+
+    positions, offsets, corners = jittered(seed=12)
+    # An object scaled by 2 and moved: dabs are in world units, results in object space.
+    matrix = np.diag([2.0, 2.0, 2.0, 1.0])
+    matrix[:3, 3] = [10.0, -5.0, 1.0]
+    session = relax.RelaxSession(positions.astype(np.float32), offsets, corners, matrix=matrix)
+    assert session.mean_edge == pytest.approx(2.0 * 1.2, rel=0.15)
+    world_centre = matrix[:3, :3] @ positions[centre()] + matrix[:3, 3]
+    dab = session.dab_at(world_centre + [0.0, 0.0, 3.0], radius=8.0)
+    assert len(dab.vertices) > 10 and dab.core_ms >= 0.0
+    assert np.all(np.abs(dab.positions[:, 2]) < 1e-12)  # object space: the plane z = 0
+    # Object space: within the (object-space) radius 4 of the centre vertex.
+    assert np.linalg.norm(dab.positions[:, :2] - positions[centre(), :2], axis=1).max() < 4.0 + 1.0
+    # The session's mesh moved with the dab.
+    np.testing.assert_allclose(session.to_local(session.mesh.positions[dab.vertices]), dab.positions, atol=1e-12)
+    selected = np.array([centre(), centre() + 1, centre() + 13])
+    source, radius = session.selection_disk(selected)
+    assert radius > 2.0 * session.mean_edge
+    with pytest.raises(ValueError, match="no vertex is selected"):
+        session.selection_disk([])
+
+
+def test_addon_helpers():
+    from dgpc_decal import relax
+
+    assert relax.source_keywords({"kind": "vertex", "vertex": 3}) == {"vertex": 3}
+    assert relax.source_keywords({"kind": "edge", "edge": (1, 2, 0.5)}) == {"edge": (1, 2, 0.5)}
+    assert relax.source_keywords({"kind": "face", "face": 4, "point": [0, 0, 0]})["face"] == 4
+    assert relax.stroke_spacing_reached(None, (0, 0), 4)
+    assert not relax.stroke_spacing_reached((0, 0), (2, 2), 4)
+    assert relax.stroke_spacing_reached((0, 0), (3, 3), 4)
+    assert relax.clamp_strength(1.3) == 1.0 and relax.clamp_strength(-1.0) == 0.05
+    assert "radius 0.25" in relax.header_text(0.25, 0.5)
+    with pytest.raises(ValueError, match="singular"):
+        relax.RelaxSession(*jittered(), matrix=np.zeros((4, 4)))
