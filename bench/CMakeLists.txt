@@ -4,3 +4,9 @@ set_target_properties(dgpc_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BIN
 target_compile_options(dgpc_bench PRIVATE -Wall -Wextra)
 
 add_subdirectory(exact)
+
+# The "Magic Wand" dab (issue 11): one brush dab's core cost at growing mesh sizes.
+add_executable(dgpc_bench_relax bench_relax.cpp)
+target_link_libraries(dgpc_bench_relax PRIVATE dgpc)
+set_target_properties(dgpc_bench_relax PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_compile_options(dgpc_bench_relax PRIVATE -Wall -Wextra)

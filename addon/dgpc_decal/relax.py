@@ -94,21 +94,23 @@ class RelaxSession:
 
     # === Dabs
     def dab(self, source: dict, radius: float, settings: RelaxSettings = RelaxSettings(),
-            movable=None) -> DabResult:
+            movable=None, quality: bool = True) -> DabResult:
         """Relax the disk of world `radius` around `source` (relax()'s source keywords)
-        and apply it to the session's mesh."""
+        and apply it to the session's mesh. `quality`: also measure the faces' quality
+        before and after (stats min_angle_before/after)."""
         t0 = time.perf_counter()
         r = self.solver.compute(**source, max_distance=float(radius), beta=float(settings.beta),
                                 iterations=int(settings.iterations), passes=int(settings.passes),
-                                reproject=settings.reproject, movable=movable)
+                                reproject=settings.reproject, movable=movable, quality=quality)
         self.mesh.update_positions(r["vertices"], r["positions"])
         core_ms = (time.perf_counter() - t0) * 1e3
         stats = {k: v for k, v in r.items() if k not in ("vertices", "positions")}
         return DabResult(r["vertices"], self.to_local(r["positions"]), stats, core_ms)
 
-    def dab_at(self, world_point, radius: float, settings: RelaxSettings = RelaxSettings()) -> DabResult:
-        """A dab at the surface point nearest to `world_point`."""
-        return self.dab(source_keywords(self.nearest(world_point)), radius, settings)
+    def dab_at(self, world_point, radius: float, settings: RelaxSettings = RelaxSettings(),
+               quality: bool = False) -> DabResult:
+        """A brush dab at the surface point nearest to `world_point` (no quality measured by default)."""
+        return self.dab(source_keywords(self.nearest(world_point)), radius, settings, quality=quality)
 
     def selection_disk(self, selected) -> tuple[dict, float]:
         """The source and radius of the disk around a selection: its centroid taken to

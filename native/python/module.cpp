@@ -168,8 +168,9 @@ py::dict relax_dict(const dgpc::RelaxResult& r) {
 }
 
 dgpc::RelaxOptions relax_options(double max_distance, double beta, int iterations, int passes,
-                                 const std::string& reproject, const py::object& movable) {
+                                 const std::string& reproject, const py::object& movable, bool quality) {
   dgpc::RelaxOptions o;
+  o.measure_quality = quality;
   o.radius = max_distance;
   o.beta = beta;
   o.iterations = iterations;
@@ -183,8 +184,9 @@ dgpc::RelaxOptions relax_options(double max_distance, double beta, int iteration
 
 py::dict compute_relax(LockedRelax& locked, std::optional<long long> vertex, const py::object& edge,
                        std::optional<long long> face, std::optional<Doubles> point, double max_distance, double beta,
-                       int iterations, int passes, const std::string& reproject, const py::object& movable) {
-  const dgpc::RelaxOptions options = relax_options(max_distance, beta, iterations, passes, reproject, movable);
+                       int iterations, int passes, const std::string& reproject, const py::object& movable,
+                       bool quality) {
+  const dgpc::RelaxOptions options = relax_options(max_distance, beta, iterations, passes, reproject, movable, quality);
   const dgpc::Source source = make_source(vertex, edge, face, point);
   dgpc::RelaxResult r;
   {
@@ -201,6 +203,7 @@ Solver.compute), eq. 16's Laplacian smoothing of the 2D positions (weight beta i
 steps, disk and mesh boundaries fixed) and eq. 17's inverse map back onto the faces. passes > 1
 repeats it on the moved positions; reproject='original' keeps later passes on the input surface,
 'previous' on the last pass's (the paper). movable=(k,) ints: only those vertices may move.
+quality=False skips the before/after face quality (a brush's dabs); min_angle_* are then 180.
 Does not change the mesh (apply with mesh.update_positions(r['vertices'], r['positions'])).
 Returns dict: vertices (m,) int32 and positions (m,3) of the moved vertices only; moved, kept (disk
 vertices that stayed: fixed, foldovers, outside, also given), disk; min_angle_before/after (degrees);
@@ -230,19 +233,21 @@ entry at fault; then nothing moves.)");
   cls.def(py::init<const dgpc::Mesh&>(), "mesh"_a, py::keep_alive<1, 2>(), "RelaxSolver over `mesh` (kept alive).");
   cls.def("compute", &compute_relax, "vertex"_a = py::none(), "edge"_a = py::none(), "face"_a = py::none(),
           "point"_a = py::none(), "max_distance"_a, "beta"_a = d.beta, "iterations"_a = d.iterations,
-          "passes"_a = d.passes, "reproject"_a = "original", "movable"_a = py::none(), kRelaxDoc);
+          "passes"_a = d.passes, "reproject"_a = "original", "movable"_a = py::none(),
+          "quality"_a = d.measure_quality, kRelaxDoc);
   m.def(
       "relax",
       [](const dgpc::Mesh& mesh, std::optional<long long> vertex, const py::object& edge, std::optional<long long> face,
          std::optional<Doubles> point, double max_distance, double beta, int iterations, int passes,
-         const std::string& reproject, const py::object& movable) {
+         const std::string& reproject, const py::object& movable, bool quality) {
         LockedRelax locked(mesh);
         return compute_relax(locked, vertex, edge, face, point, max_distance, beta, iterations, passes, reproject,
-                             movable);
+                             movable, quality);
       },
       "mesh"_a, py::kw_only(), "vertex"_a = py::none(), "edge"_a = py::none(), "face"_a = py::none(),
       "point"_a = py::none(), "max_distance"_a, "beta"_a = d.beta, "iterations"_a = d.iterations,
-      "passes"_a = d.passes, "reproject"_a = "original", "movable"_a = py::none(), kRelaxDoc);
+      "passes"_a = d.passes, "reproject"_a = "original", "movable"_a = py::none(),
+      "quality"_a = d.measure_quality, kRelaxDoc);
   m.def(
       "face_quality",
       [](const dgpc::Mesh& mesh, const py::object& faces) {

@@ -29,22 +29,25 @@ void Mesh::update_positions(const std::vector<int>& indices, const std::vector<g
   for (size_t k = 0; k < indices.size(); ++k) positions_[indices[k]] = positions[k];
 
   // === Longest edge of every node on a moved vertex's faces (a superset of the
-  // nodes with an edge to it), measured again from its own fan.
+  // nodes with an edge to it), each measured once, again from its own fan.
+  std::vector<int> nodes;
   for (const int v : indices)
     for (const int* c = vertex_corners_begin(v); c < vertex_corners_end(v); ++c) {
       const int f = corner_face_[*c];
-      for (int w = face_offsets_[f]; w < face_offsets_[f + 1]; ++w) {
-        const int node = corner_node_[w];
-        double longest = 0.0;
-        for (int k = node_corner_offsets_[node]; k < node_corner_offsets_[node + 1]; ++k) {
-          const int u = node_corners_[k];
-          const glm::dvec3& p = positions_[face_vertices_[u]];
-          longest = std::max({longest, glm::length(positions_[face_vertices_[next_corner(u)]] - p),
-                              glm::length(positions_[face_vertices_[prev_corner(u)]] - p)});
-        }
-        node_max_edge_[node] = longest;
-      }
+      for (int w = face_offsets_[f]; w < face_offsets_[f + 1]; ++w) nodes.push_back(corner_node_[w]);
     }
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  for (const int node : nodes) {
+    double longest = 0.0;
+    for (int k = node_corner_offsets_[node]; k < node_corner_offsets_[node + 1]; ++k) {
+      const int u = node_corners_[k];
+      const glm::dvec3& p = positions_[face_vertices_[u]];
+      longest = std::max({longest, glm::length(positions_[face_vertices_[next_corner(u)]] - p),
+                          glm::length(positions_[face_vertices_[prev_corner(u)]] - p)});
+    }
+    node_max_edge_[node] = longest;
+  }
 
   // === The log caches read. It is dropped when it would outgrow the mesh; a
   // cache that has not caught up by then refreshes everything once.

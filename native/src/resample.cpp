@@ -534,8 +534,10 @@ RelaxResult RelaxSolver::compute(const Source& source, const RelaxOptions& optio
   st.moved = static_cast<int>(result.vertices.size());
   st.kept = std::max(0, st.disk - st.moved);
   if (st.moved > 0) st.mean_surface_distance /= st.moved;
-  st.before = face_quality(m, faces);
-  st.after = face_quality(m, faces, result.vertices, result.positions);
+  if (options.measure_quality) {
+    st.before = face_quality(m, faces);
+    st.after = face_quality(m, faces, result.vertices, result.positions);
+  }
   return result;
 }
 

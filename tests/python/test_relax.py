@@ -208,3 +208,11 @@ def test_addon_helpers():
     assert "radius 0.25" in relax.header_text(0.25, 0.5)
     with pytest.raises(ValueError, match="singular"):
         relax.RelaxSession(*jittered(), matrix=np.zeros((4, 4)))
+
+
+def test_quality_off_moves_the_same():
+    mesh = _dgpc.Mesh(*jittered(seed=8))
+    a = _dgpc.relax(mesh, vertex=centre(), max_distance=4.0)
+    b = _dgpc.relax(mesh, vertex=centre(), max_distance=4.0, quality=False)
+    np.testing.assert_array_equal(a["positions"], b["positions"])
+    assert b["before"]["faces"] == 0 and a["before"]["faces"] > 0

@@ -50,6 +50,7 @@ struct RelaxOptions {
   int passes = 1;                 // DGPC, smoothing and the inverse map, repeated; >= 1
   Reproject reproject = Reproject::Original;
   std::vector<int> movable;       // when not empty, only these vertices may move
+  bool measure_quality = true;    // fill stats.before/after; a brush's dabs may skip it
 };
 
 struct RelaxStats {
@@ -60,7 +61,7 @@ struct RelaxStats {
   int foldovers = 0;        // on a folded face of the 2D image, or mapped into one
   int outside = 0;          // smoothed 2D point in no face's image
   FaceQuality before;       // faces with a vertex in the disk that is not fixed, input positions
-  FaceQuality after;        // the same faces, new positions
+  FaceQuality after;        // the same faces, new positions (both left default without measure_quality)
   double max_surface_distance = 0.0;   // moved vertices to the input surface, mesh units
   double mean_surface_distance = 0.0;
 };
