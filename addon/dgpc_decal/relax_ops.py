@@ -44,7 +44,9 @@ def write_positions(obj, vertices, positions) -> float:
         verts = bm.verts
         for v, p in zip(vertices.tolist(), positions.tolist()):
             verts[v].co = p
-        bmesh.update_edit_mesh(obj.data, loop_triangles=True, destructive=False)
+        # Positions only: the loop triangles (same topology) stay valid, so they are not
+        # recomputed for the whole mesh (~100 ms at 1M vertices).
+        bmesh.update_edit_mesh(obj.data, loop_triangles=False, destructive=False)
     else:
         mesh = obj.data
         n = len(mesh.vertices)
