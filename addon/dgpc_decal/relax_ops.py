@@ -167,6 +167,13 @@ class DGPC_OT_relax_brush(RelaxProperties, bpy.types.Operator):
         if self.radius <= 0.0:
             self.radius = 4.0 * self._session.mean_edge
         self._object = obj
+        self._bvh = None
+        if obj.mode == "EDIT":
+            # The surface the stroke starts on (vertices stay on it): built once, in C.
+            import bmesh
+            from mathutils.bvhtree import BVHTree
+
+            self._bvh = BVHTree.FromBMesh(bmesh.from_edit_mesh(obj.data))
         self._stroking = False
         self._last_px = None
         self._mouse = (event.mouse_region_x, event.mouse_region_y)
@@ -204,8 +211,12 @@ class DGPC_OT_relax_brush(RelaxProperties, bpy.types.Operator):
         inverse = self._object.matrix_world.inverted()
         local_origin = inverse @ origin
         local_direction = (inverse.to_3x3() @ direction).normalized()
-        hit, location, _, _ = self._object.ray_cast(local_origin, local_direction,
-                                                     depsgraph=context.evaluated_depsgraph_get())
+        if self._bvh is not None:  # Edit Mode: Object.ray_cast does not see the edit mesh
+            location, _, _, _ = self._bvh.ray_cast(local_origin, local_direction)
+            hit = location is not None
+        else:
+            hit, location, _, _ = self._object.ray_cast(local_origin, local_direction,
+                                                         depsgraph=context.evaluated_depsgraph_get())
         return tuple(self._object.matrix_world @ Vector(location)) if hit else None
 
     def _dab(self, context, px):
