@@ -240,58 +240,37 @@ PassOutput run_pass(const Mesh& m, GeodesicPolarSolver& polar, const Source& sou
     for (const int k : free_slots) q[k] = next[k];
   }
 
-  // === Eq. 17: locate each new point among the faces' images (a uniform grid of
-  // their boxes) and interpolate the face's 3D corners.
-  glm::dvec2 lo(kInfinity), hi(-kInfinity);
-  int with_image = 0;
-  for (const ImageFace& img : images) {
-    if (!img.has_image) continue;
-    ++with_image;
-    for (int c = m.face_begin(img.face); c < m.face_end(img.face); ++c) {
-      lo = glm::min(lo, p[slot[m.corner_vertex(c)]]);
-      hi = glm::max(hi, p[slot[m.corner_vertex(c)]]);
+  // === Eq. 17: locate each new point among the faces' images and interpolate the
+  // face's 3D corners. The search walks out from the vertex's own faces ring by ring
+  // and takes the first ring that holds the point: where the disk's image overlaps
+  // itself (a thin part, wrapped round by the disk), a face far away on the surface
+  // may hold the same 2D point, and the vertex must not jump there.
+  constexpr double kInside = -1e-12;  // barycentric slack: points on a shared edge count for both faces
+  constexpr int kMaxRings = 6;
+  std::vector<int> seen(images.size(), -1), ring, next_ring;
+  for (const int k : free_slots) {
+    const int v = pc.vertices[k];
+    const glm::dvec2 x = q[k];
+    bool in_folded = false;
+    double best_margin = -kInfinity;
+    int best_face = -1;
+    int best_corner[3] = {0, 0, 0};
+    double best_w[3] = {0, 0, 0};
+    ring.clear();
+    for (const int* c = m.vertex_corners_begin(v); c < m.vertex_corners_end(v); ++c) {
+      const int i = face_slot[m.corner_face(*c)];
+      if (i >= 0 && seen[i] != k) seen[i] = k, ring.push_back(i);
     }
-  }
-  if (with_image > 0 && !free_slots.empty()) {
-    const glm::dvec2 size = hi - lo;
-    const double cell = std::max({std::sqrt(size.x * size.y / with_image), size.x / 256.0, size.y / 256.0, 1e-300});
-    const int nx = std::max(1, std::min(256, static_cast<int>(size.x / cell) + 1));
-    const int ny = std::max(1, std::min(256, static_cast<int>(size.y / cell) + 1));
-    auto cx = [&](double x) { return std::clamp(static_cast<int>((x - lo.x) / cell), 0, nx - 1); };
-    auto cy = [&](double y) { return std::clamp(static_cast<int>((y - lo.y) / cell), 0, ny - 1); };
-    std::vector<int> cell_offsets(static_cast<size_t>(nx) * ny + 1, 0), cell_faces;
-    auto for_cells = [&](const ImageFace& img, auto&& body) {
-      glm::dvec2 a(kInfinity), b(-kInfinity);
-      for (int c = m.face_begin(img.face); c < m.face_end(img.face); ++c) {
-        a = glm::min(a, p[slot[m.corner_vertex(c)]]);
-        b = glm::max(b, p[slot[m.corner_vertex(c)]]);
-      }
-      for (int y = cy(a.y); y <= cy(b.y); ++y)
-        for (int x = cx(a.x); x <= cx(b.x); ++x) body(static_cast<size_t>(y) * nx + x);
-    };
-    for (const ImageFace& img : images)
-      if (img.has_image) for_cells(img, [&](size_t c) { ++cell_offsets[c + 1]; });
-    for (size_t c = 0; c + 1 < cell_offsets.size(); ++c) cell_offsets[c + 1] += cell_offsets[c];
-    cell_faces.resize(cell_offsets.back());
-    std::vector<int> fill(cell_offsets.begin(), cell_offsets.end() - 1);
-    for (size_t i = 0; i < images.size(); ++i)
-      if (images[i].has_image) for_cells(images[i], [&](size_t c) { cell_faces[fill[c]++] = static_cast<int>(i); });
-
-    constexpr double kInside = -1e-12;  // barycentric slack: points on a shared edge count for both faces
-    for (const int k : free_slots) {
-      const glm::dvec2 x = q[k];
-      const size_t c = static_cast<size_t>(cy(x.y)) * nx + cx(x.x);
-      bool in_folded = false;
-      double best_margin = -kInfinity;
-      int best_face = -1;
-      int best_corner[3] = {0, 0, 0};
-      double best_w[3] = {0, 0, 0};
-      for (int e = cell_offsets[c]; e < cell_offsets[c + 1] && !in_folded; ++e) {
-        const ImageFace& img = images[cell_faces[e]];
+    for (int r = 0; r < kMaxRings && best_face < 0 && !ring.empty(); ++r) {
+      for (const int i : ring) {
+        const ImageFace& img = images[i];
+        if (!img.has_image) continue;
         const int b = m.face_begin(img.face), n = m.face_size(img.face);
         auto at = [&](int corner) { return p[slot[m.corner_vertex(b + corner)]]; };
         if (img.folded) {
-          // Inside a folded image (either winding), the inverse map is not a function: stay.
+          // Inside a folded image (either winding) and no unfolded one, the inverse
+          // map has no value there: stay. Where an unfolded face of the same ring holds
+          // the point too, that face's 3D triangle is used.
           for (int t = 1; t + 1 < n && !in_folded; ++t) {
             double w[3];
             in_folded = barycentric(x, at(0), at(t), at(t + 1), w) && std::min({w[0], w[1], w[2]}) >= kInside;
@@ -310,24 +289,32 @@ PassOutput run_pass(const Mesh& m, GeodesicPolarSolver& polar, const Source& sou
           }
         }
       }
-      if (in_folded) {
-        ++out.foldovers;
-        continue;
-      }
-      if (best_face < 0) {
-        ++out.outside;
-        continue;
-      }
-      // Clamp the slack away so that the point is a convex combination of the corners.
-      double w[3];
-      double total = 0.0;
-      for (int j = 0; j < 3; ++j) total += (w[j] = std::max(best_w[j], 0.0));
-      glm::dvec3 pos(0.0);
-      for (int j = 0; j < 3; ++j) pos += (w[j] / total) * m.position(m.corner_vertex(best_corner[j]));
-      out.moved.push_back(pc.vertices[k]);
-      out.positions.push_back(pos);
-      out.sampled_face.push_back(best_face);
+      if (best_face >= 0 || in_folded) break;
+      // The next ring: faces at the vertices of this one (those with an image).
+      next_ring.clear();
+      for (const int i : ring)
+        for (int c = m.face_begin(images[i].face); c < m.face_end(images[i].face); ++c) {
+          const int u = m.corner_vertex(c);
+          for (const int* e = m.vertex_corners_begin(u); e < m.vertex_corners_end(u); ++e) {
+            const int j = face_slot[m.corner_face(*e)];
+            if (j >= 0 && seen[j] != k) seen[j] = k, next_ring.push_back(j);
+          }
+        }
+      std::swap(ring, next_ring);
     }
+    if (best_face < 0) {
+      ++(in_folded ? out.foldovers : out.outside);
+      continue;
+    }
+    // Clamp the slack away so that the point is a convex combination of the corners.
+    double w[3];
+    double total = 0.0;
+    for (int j = 0; j < 3; ++j) total += (w[j] = std::max(best_w[j], 0.0));
+    glm::dvec3 pos(0.0);
+    for (int j = 0; j < 3; ++j) pos += (w[j] / total) * m.position(m.corner_vertex(best_corner[j]));
+    out.moved.push_back(v);
+    out.positions.push_back(pos);
+    out.sampled_face.push_back(best_face);
   }
 
   for (const int v : pc.vertices) slot[v] = -1;

@@ -109,6 +109,40 @@ TEST(Relax, PreviousSurfaceAfterSeveralPassesStaysNearTheInput) {
   EXPECT_GT(r.stats.after.min_angle, r.stats.before.min_angle);
 }
 
+TEST(Relax, DiskWrappedRoundAThinTubeKeepsVerticesInPlace) {
+  // A tube whose circumference is less than the disk's diameter: the disk wraps
+  // round it and its 2D image overlaps itself, so a point's 2D position is held by
+  // faces of both sheets. Each vertex must be placed on a face near it, not jump
+  // across the tube.
+  const int segments = 12, rows = 24;
+  const double radius = 0.3, h = 0.16;
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  Arrays a;
+  for (int j = 0; j <= rows; ++j)
+    for (int i = 0; i < segments; ++i) {
+      const double jitter = (j > 0 && j < rows) ? 1.0 : 0.0;
+      const double phi = 2.0 * kPi * (i + jitter * u(rng)) / segments, z = h * (j + jitter * u(rng));
+      a.positions.push_back({radius * std::cos(phi), radius * std::sin(phi), z});
+    }
+  a.face_offsets = {0};
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < segments; ++i) {
+      const int v = j * segments + i, w = j * segments + (i + 1) % segments;
+      for (const int c : {v, w, w + segments, v, w + segments, v + segments}) a.face_vertices.push_back(c);
+      a.face_offsets.push_back(static_cast<int>(a.face_vertices.size()) - 3);
+      a.face_offsets.push_back(static_cast<int>(a.face_vertices.size()));
+    }
+  const Mesh mesh = make_mesh(a);
+  const RelaxResult r = relax(mesh, Source::at_vertex(12 * segments), with_radius(1.4));
+  ASSERT_GT(r.stats.moved, 50);
+  for (size_t k = 0; k < r.vertices.size(); ++k) {
+    const int v = r.vertices[k];
+    EXPECT_LT(glm::length(r.positions[k] - mesh.position(v)), 2.0 * mesh.node_max_edge(v)) << "vertex " << v;
+  }
+  EXPECT_GT(r.stats.after.mean_min_angle, r.stats.before.mean_min_angle);
+}
+
 TEST(Relax, UniformGridsDoNotMove) {
   for (const Arrays& a : {triangle_grid(16, 16), quad_grid(16, 16), transformed(triangle_grid(16, 16), tilt)}) {
     const Mesh mesh = make_mesh(a);

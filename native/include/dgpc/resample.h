@@ -58,7 +58,7 @@ struct RelaxStats {
   int moved = 0;            // vertices given a new position (the result's entries)
   int kept = 0;             // disk - moved: the fixed, folded and outside ones below
   int fixed = 0;            // disk boundary, mesh boundary or cut, split vertex, not movable
-  int foldovers = 0;        // on a folded face of the 2D image, or mapped into one
+  int foldovers = 0;        // on a folded face of the 2D image, or mapped into folded ones only
   int outside = 0;          // smoothed 2D point in no face's image
   FaceQuality before;       // faces with a vertex in the disk that is not fixed, input positions
   FaceQuality after;        // the same faces, new positions (both left default without measure_quality)
@@ -80,7 +80,7 @@ struct RelaxResult {
 /// piecewise-linear inverse map: each new 2D point is located in the faces' 2D
 /// images (a polygon is split into triangles in 2D only) and interpolated
 /// barycentrically from the face's 3D corners. A vertex on a folded face image, or
-/// whose point falls into no face, stays where it is and is counted. Topology never
+/// whose point falls into no unfolded face, stays where it is and is counted. Topology never
 /// changes and the mesh is not modified; apply the result with Mesh::update_positions.
 /// Passes after the first recompute DGPC on the moved positions (on a copy of the
 /// region); `Reproject::Original` then puts each point on the nearest point of the
