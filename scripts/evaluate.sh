@@ -17,4 +17,7 @@ fi
 bash "$root/scripts/build.sh"  # build/python: _dgpc and _dgpc_exact
 start=$(date +%s)
 PYTHONPATH="$root/build/python:$root/bench" "$venv/bin/python" -m evaluation --root "$root"
+# Figure 19 (issue 11): local resampling against 3D smoothing and Blender's Smooth Vertices
+# (bpy in .venv), on libcgal-demo meshes; its own section of docs/evaluation.md.
+PYTHONPATH="$root/build/python:$root/bench" "$venv/bin/python" -m evaluation.relax_eval --root "$root" > /dev/null
 echo "evaluate: done in $(( $(date +%s) - start )) s (build excluded); see docs/evaluation.md"

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(g++ make cmake pkg-config libglm-dev libgtest-dev libtinyobjloader-dev
-          python3-dev python3-numpy python3-pytest python3-venv pybind11-dev blender libcgal-dev
+          python3-dev python3-numpy python3-pytest python3-venv pybind11-dev blender libcgal-dev libcgal-demo
           libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libsm6 libgl1 libegl1)  # last line: bpy headless
 missing=()
 for p in "${packages[@]}"; do
