@@ -12,6 +12,7 @@ add_library(dgpc STATIC
   src/nearest.cpp
   src/mesh_update.cpp
   src/resample.cpp
+  src/polygon.cpp
 )
 target_include_directories(dgpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(dgpc PUBLIC cxx_std_17)

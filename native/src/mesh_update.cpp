@@ -8,9 +8,13 @@
 
 #include "dgpc/errors.h"
 #include "dgpc/mesh.h"
+#include "polygon.h"
 
 namespace dgpc {
 
+// Mesh::update_positions keeps everything the constructor derives from positions
+// current for the faces at the moved vertices: node lengths and convex splits here;
+// caches built on the mesh follow through the moved-vertex log.
 void Mesh::update_positions(const std::vector<int>& indices, const std::vector<glm::dvec3>& positions) {
   if (indices.size() != positions.size())
     throw InvalidInput("update_positions: " + std::to_string(indices.size()) + " indices but " +
@@ -47,6 +51,37 @@ void Mesh::update_positions(const std::vector<int>& indices, const std::vector<g
                           glm::length(positions_[face_vertices_[prev_corner(u)]] - p)});
     }
     node_max_edge_[node] = longest;
+  }
+
+  // === Convex splits of the polygons at the moved vertices (split_nonconvex_faces,
+  // face by face): a move can make a face non-convex, or convex again.
+  std::vector<int> polygons;
+  for (const int v : indices)
+    for (const int* c = vertex_corners_begin(v); c < vertex_corners_end(v); ++c)
+      if (face_size(corner_face_[*c]) >= 4) polygons.push_back(corner_face_[*c]);
+  std::sort(polygons.begin(), polygons.end());
+  polygons.erase(std::unique(polygons.begin(), polygons.end()), polygons.end());
+  std::vector<glm::dvec2> flat;
+  for (const int f : polygons) {
+    const detail::PolygonFrame frame = detail::polygon_frame_ccw(*this, f);
+    detail::FaceSplit split;
+    bool is_split = false;
+    if (!frame.degenerate()) {
+      flat.clear();
+      for (int c = face_begin(f); c < face_end(f); ++c) flat.push_back(frame.flat(positions_[face_vertices_[c]]));
+      is_split = detail::split_polygon(flat, split);
+    }
+    if (!is_split) {
+      if (!face_split_index_.empty()) face_split_index_[f] = -1;  // its old record, if any, is left unused
+      continue;
+    }
+    if (face_split_index_.empty()) face_split_index_.assign(n_faces(), -1);
+    if (face_split_index_[f] >= 0) {
+      face_splits_[face_split_index_[f]] = std::move(split);
+    } else {
+      face_split_index_[f] = static_cast<int>(face_splits_.size());
+      face_splits_.push_back(std::move(split));
+    }
   }
 
   // === The log caches read. It is dropped when it would outgrow the mesh; a

@@ -41,6 +41,15 @@ void expect_planar_face_source(const Mesh& mesh, int f, glm::dvec3 p) {
   expect_polar(mesh, result, planar_expected(mesh, p, dir), kExact, kExact);
 }
 
+std::string source_name(const Source& s) {
+  switch (s.kind) {
+    case Source::Kind::Vertex: return "vertex source " + std::to_string(s.vertex);
+    case Source::Kind::Edge: return "edge source " + std::to_string(s.edge_a) + "-" + std::to_string(s.edge_b);
+    case Source::Kind::Face: return "face source " + std::to_string(s.face);
+  }
+  return "";
+}
+
 glm::dvec3 face_point(const Mesh& mesh, int f, double wobble) {
   // A point strictly inside a convex face: a weighted average of its vertices.
   glm::dvec3 p(0.0);
@@ -86,9 +95,15 @@ TEST(PlanarExact, QuadGrid) {
 }
 
 TEST(PlanarExact, JitteredTriangleGrid) {
-  for (unsigned seed : {1u, 2u, 3u}) {
+  // Seeds 14 and 15 pin the default eps = 1e-12: there a vertex first gets a
+  // Dijkstra value from a nearly collinear neighbour, which the exact update later
+  // improves by less than 1e-9 relatively. With eps = 1e-9 it keeps that
+  // neighbour's theta, off by up to 2e-5 (from vertex 33, and from vertex 0).
+  for (unsigned seed : {1u, 2u, 3u, 14u, 15u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
     const Mesh mesh = make_mesh(jittered_grid(10, 10, 0.22, seed));
     expect_planar_exact(mesh, 5 * 11 + 5, 11 * 3, 10);
+    expect_planar_vertex_source(mesh, 0);
   }
 }
 
@@ -153,6 +168,32 @@ TEST(StarShapedExact, CubeCorner) {
     const Mesh mesh = make_mesh(cube_corner(n));
     const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(0));
     expect_polar(mesh, result, [&](int v) { return cube_corner_expected(mesh.position(v)); }, kExact, kExact);
+  }
+}
+
+// A boundary vertex whose corner angles sum to more than 2*pi (the ruffled fan's
+// apex, a saddle-like vertex cut open): its fan is scaled onto the full turn, and
+// with flat faces around it r and theta are exact at every refinement.
+TEST(StarShapedExact, BoundaryVertexWithExcessAngleIsScaledOntoTheFullTurn) {
+  for (int k = 0; k <= 2; ++k) {
+    SCOPED_TRACE("refinements " + std::to_string(k));
+    const Mesh mesh = make_mesh(ruffled_fan(k));
+    ASSERT_TRUE(mesh.node_is_boundary(0));
+    const PolarCoordinates result = geodesic_polar(mesh, Source::at_vertex(0));
+    expect_polar(mesh, result, [&](int v) { return ruffled_fan_expected(mesh.position(v)); }, kExact, kExact);
+
+    // A given direction along the last boundary edge: the scaled fan ends at
+    // 2*pi there, so theta = 0 lies along it as along the first edge, and the
+    // result is the default one. The direction falls into the boundary gap, which
+    // the scaling closes; without the gap's own ray it would interpolate across it.
+    GeodesicPolarOptions options;
+    options.direction = ruffled_fan_rim(kRuffleTriangles);
+    const PolarCoordinates along_last = geodesic_polar(mesh, Source::at_vertex(0), options);
+    expect_polar(mesh, along_last, [&](int v) { return ruffled_fan_expected(mesh.position(v)); }, kExact, kExact);
+    // And strictly inside the gap (between the two boundary edges' projections).
+    options.direction = ruffled_fan_rim(0) + ruffled_fan_rim(kRuffleTriangles);
+    const PolarCoordinates in_gap = geodesic_polar(mesh, Source::at_vertex(0), options);
+    expect_polar(mesh, in_gap, [&](int v) { return ruffled_fan_expected(mesh.position(v)); }, kExact, kExact);
   }
 }
 
@@ -397,6 +438,38 @@ TEST(Defects, FinFlippedFaceAndBowTieStayExactOnTheCleanSide) {
   }
 }
 
+TEST(Defects, MoebiusStripIsCutAndTheCleanSideIsExact) {
+  // A flat strip glued into a Moebius strip by two twist triangles: the one
+  // orientation cut falls on the edge (0, 9) at x = 0, between the strip and the
+  // twist. The strip is a convex rectangle, so every geodesic from a point on it
+  // is straight, and no path through the twist is shorter than the straight line.
+  const int nx = 8, w = nx + 1;
+  const Mesh mesh = make_mesh(flat_moebius(nx));
+  ASSERT_EQ(mesh.defects().orientation_cuts, 1);
+  expect_invalid([&] { make_mesh(flat_moebius(nx), MeshOptions{true}); }, "is oriented against face");
+  GeodesicPolarSolver solver(mesh);
+  for (int s : {4, w + 3, w + 6}) {
+    SCOPED_TRACE("vertex source " + std::to_string(s));
+    const glm::dvec3 ref = mesh.position(default_reference_vertex(mesh, s)) - mesh.position(s);
+    expect_polar(mesh, solver.compute(Source::at_vertex(s)), planar_expected(mesh, mesh.position(s), ref), kExact,
+                 kExact);
+  }
+  {
+    SCOPED_TRACE("edge source");
+    const PolarCoordinates on_edge = solver.compute(Source::on_edge(3, 4, 0.25));
+    expect_polar(mesh, on_edge, planar_expected(mesh, {3.25, 0.0, 0.0}, {1, 0, 0}), kExact, kExact);
+  }
+  {
+    SCOPED_TRACE("face source");
+    const int f = 2 * 5;  // the strip's cell 5, lower triangle (5, 6, 15)
+    const glm::dvec3 p = face_point(mesh, f, 0.3);
+    const PolarCoordinates on_face = solver.compute(Source::on_face(f, p));
+    const glm::dvec3 dir = mesh.position(mesh.corner_vertex(mesh.face_begin(f) + 1)) -
+                           mesh.position(mesh.corner_vertex(mesh.face_begin(f)));
+    expect_polar(mesh, on_face, planar_expected(mesh, p, dir), kExact, kExact);
+  }
+}
+
 TEST(Defects, FaceHintPicksTheSideOfAFin) {
   // The fin of grid_with_fin() moved to face 0, on the grid's interior edge (24, 25):
   // without a hint the vertex's lowest-index face (the fin) decides; with one, the grid.
@@ -446,7 +519,6 @@ TEST(Sweep, EveryFixtureEverySourceKind) {
     const double size = mesh_size(mesh);
     GeodesicPolarSolver solver(mesh);
     GraphDistanceSolver graph(mesh);
-    const bool planar_faces = fixture.name.rfind("nonplanar", 0) != 0;
     std::vector<Source> sources;
     for (int v : {0, mesh.n_vertices() / 2, mesh.n_vertices() - 1}) sources.push_back(Source::at_vertex(v));
     for (int f : {0, mesh.n_faces() / 3, mesh.n_faces() - 1}) {
@@ -455,6 +527,7 @@ TEST(Sweep, EveryFixtureEverySourceKind) {
       sources.push_back(Source::on_face(f, face_point(mesh, f, 0.25)));
     }
     for (const Source& s : sources) {
+      SCOPED_TRACE(source_name(s));
       const PolarCoordinates result = solver.compute(s);
       ASSERT_FALSE(result.vertices.empty());
       // Upper bound: a seeded vertex's r plus the edge-path distance from it.
@@ -474,8 +547,13 @@ TEST(Sweep, EveryFixtureEverySourceKind) {
           for (int c = mesh.face_begin(rs.face); c < mesh.face_end(rs.face); ++c)
             seeds.push_back({mesh.corner_vertex(c), glm::length(mesh.position(mesh.corner_vertex(c)) - p)});
       }
+      // The edge graph starts from a vertex's first fan; at a split vertex that
+      // may not be the fan the source seeds, so those seeds give no bound.
+      std::vector<char> split(mesh.n_vertices(), 0);
+      for (int node = mesh.n_vertices(); node < mesh.n_nodes(); ++node) split[mesh.node_vertex(node)] = 1;
       std::map<int, double> bound;
       for (const auto& [v, r0] : seeds) {
+        if (split[v]) continue;
         const GraphDistances g = graph.compute(v);
         for (size_t k = 0; k < g.vertices.size(); ++k) {
           auto it = bound.find(g.vertices[k]);
@@ -489,9 +567,8 @@ TEST(Sweep, EveryFixtureEverySourceKind) {
         ASSERT_TRUE(std::isfinite(r) && std::isfinite(theta)) << "vertex " << v;
         EXPECT_GE(theta, 0.0);
         EXPECT_LT(theta, kTwoPi);
-        if (planar_faces) {
-          EXPECT_GE(r, glm::length(mesh.position(v) - p) - 1e-9 * size) << "vertex " << v;
-        }
+        // Lower bound on any surface, flat or not: the straight line through space.
+        EXPECT_GE(r, glm::length(mesh.position(v) - p) - 1e-9 * size) << "vertex " << v;
         auto it = bound.find(v);
         if (it != bound.end()) {
           EXPECT_LE(r, it->second * (1 + 1e-9) + 1e-12 * size) << "vertex " << v;
@@ -557,6 +634,24 @@ TEST(Validation, SourcesAndOptions) {
   bad = {};
   bad.direction = glm::dvec3(0.0);
   expect_invalid([&] { geodesic_polar(mesh, Source::at_vertex(0), bad); }, "direction must be");
+  bad = {};
+  bad.direction = glm::dvec3(NAN, 0.0, 1.0);
+  expect_invalid([&] { geodesic_polar(mesh, Source::at_vertex(0), bad); }, "direction must be a finite");
+  bad = {};
+  bad.eps = INFINITY;
+  expect_invalid([&] { geodesic_polar(mesh, Source::at_vertex(0), bad); }, "eps must be finite and >= 0");
+  for (double tolerance : {-1e-9, 0.5, std::nan("")}) {
+    bad = {};
+    bad.snap_tolerance = tolerance;
+    expect_invalid([&] { geodesic_polar(mesh, Source::on_face(0, {0.5, 0.25, 0.0}), bad); },
+                   "snap_tolerance must be in [0, 0.5)");
+  }
+  Source unknown = Source::at_vertex(0);
+  unknown.kind = static_cast<Source::Kind>(7);  // not one of the three kinds (an enum class holds any int)
+  expect_invalid([&] { geodesic_polar(mesh, unknown); }, "unknown source kind");
+  bad = {};
+  bad.snap_tolerance = 0.499;  // just below the limit is accepted
+  EXPECT_NO_THROW(geodesic_polar(mesh, Source::at_vertex(0), bad));
 }
 
 TEST(Snapping, FacePointsNearVerticesAndEdgesSnapRelatively) {

@@ -375,6 +375,32 @@ TEST(UpdatePositions, SameResultsAsRebuildingTheMesh) {
   EXPECT_NEAR(locator.nearest(glm::dvec3(9.5, 10.2, 3.0)).distance, 0.0, 1e-15);
 }
 
+TEST(UpdatePositions, FacesTurningNonConvexAndBackAreSplitAsOnARebuild) {
+  // A quad grid's vertex pushed far enough to make the quads around it non-convex
+  // (darts), then pulled back: each time the warmed solver must agree with a new mesh.
+  Arrays a = quad_grid(6, 6);
+  Mesh mesh = make_mesh(a);
+  GeodesicPolarSolver polar(mesh);
+  const Source s = Source::at_vertex(grid_vertex(6, 1, 1));
+  polar.compute(s);
+  const int v = grid_vertex(6, 3, 3);
+  for (const glm::dvec3& p : {glm::dvec3(3.9, 3.9, 0.0), glm::dvec3(3.1, 2.9, 0.0)}) {
+    mesh.update_positions({v}, {p});
+    a.positions[v] = p;
+    const Mesh rebuilt = make_mesh(a);
+    int split = 0;
+    for (int f = 0; f < mesh.n_faces(); ++f) {
+      EXPECT_EQ(mesh.face_split(f) != nullptr, rebuilt.face_split(f) != nullptr) << "face " << f;
+      split += mesh.face_split(f) != nullptr;
+    }
+    if (p.x > 3.5) EXPECT_GT(split, 0);
+    else EXPECT_EQ(split, 0);
+    const PolarCoordinates p1 = polar.compute(s), p2 = geodesic_polar(rebuilt, s);
+    EXPECT_EQ(p1.distance, p2.distance);
+    EXPECT_EQ(p1.angle, p2.angle);
+  }
+}
+
 TEST(UpdatePositions, BadInputMovesNothing) {
   Mesh mesh = make_mesh(triangle_grid(3, 3));
   const glm::dvec3 before = mesh.position(5);

@@ -52,7 +52,38 @@ def needs_potpourri3d(test):
                 env={**os.environ, CHILD: "1"}, capture_output=True, text=True)
             assert child.returncode == 0, child.stdout + child.stderr
             return None
-        pytest.skip("potpourri3d is neither importable here nor in .venv (scripts/setup.sh installs it)")
+        why = "potpourri3d is neither importable here nor in .venv (scripts/setup.sh installs it)"
+        if os.environ.get("DGPC_REQUIRE_FIXTURES") == "1":  # scripts/test.sh made .venv: it must be there
+            pytest.fail(why)
+        pytest.skip(why)
+
+    return run
+
+
+@functools.lru_cache(maxsize=None)
+def venv_has(module: str) -> bool:
+    if not VENV_PYTHON.exists():
+        return False
+    return subprocess.run([str(VENV_PYTHON), "-c", f"import {module}"], capture_output=True).returncode == 0
+
+
+def needs_lagrange(test):
+    """Run `test` here if adobe-lagrange imports, else in .venv/bin/python (scripts/setup.sh
+    installs it there), else skip: with a .venv it runs."""
+
+    @functools.wraps(test)
+    def run(*args, **kwargs):
+        if importlib.util.find_spec("lagrange") is not None:
+            return test(*args, **kwargs)
+        if os.environ.get(CHILD) != "1" and VENV_PYTHON.exists():
+            assert venv_has("lagrange.geodesic"), "adobe-lagrange is missing from .venv: run scripts/setup.sh"
+            child = subprocess.run(
+                [str(VENV_PYTHON), "-m", "pytest", "-q", "-p", "no:cacheprovider", f"{__file__}::{test.__name__}"],
+                env={**os.environ, CHILD: "1"}, capture_output=True, text=True)
+            assert child.returncode == 0, child.stdout + child.stderr
+            assert " passed" in child.stdout and "skipped" not in child.stdout, child.stdout
+            return None
+        pytest.skip("adobe-lagrange is neither importable here nor in .venv (scripts/setup.sh installs it)")
 
     return run
 
@@ -260,24 +291,32 @@ def test_local_disks_of_planar_methods_on_a_jittered_plane_are_machine_precision
 @needs_potpourri3d
 def test_vector_heat_mapping_on_a_planar_grid():
     """Within r <= 0.3 of the source, the log map mapped onto DGPC's convention is the
-    Euclidean polar map up to the heat method's own error: tight at an interior vertex
-    (2 pi / angle sum, x axis off DGPC's reference edge), looser at a boundary vertex
-    (pi / angle sum)."""
+    Euclidean polar map up to the heat method's own error, bounded in the mesh spacing h
+    (geometry-central diffuses for t = h^2): below h^2, and at least 4x smaller at h/2
+    (second order), at an interior vertex (2 pi / angle sum, x axis off DGPC's reference
+    edge), one off-centre and a boundary vertex (pi / angle sum)."""
     from evaluation.vector_heat import VectorHeatLogMap
 
-    m = meshes.triangle_grid(20, 20, 0.05)
-    vh = VectorHeatLogMap(m)
-    for v, bound, boundary in ((220, 1e-5, False), (10, 1e-3, True), (21 * 9 + 11, 1e-5, False)):
-        frame = vh.frame(v)
-        assert frame.boundary == boundary and frame.basis_error < 1e-12
-        expected_scale = (math.pi if boundary else TWO_PI) / frame.angle_sum
-        assert frame.gc_scale == pytest.approx(expected_scale, rel=1e-12)
-        r, t = vh.compute(v)
-        r0, t0 = plane_polar(m.positions, v, default_reference(m, v))
-        near = (r0 > 0) & (r0 <= 0.3)
-        assert measures.angle_difference(t[near], t0[near]).max() < bound, v
-        assert np.abs(r - r0)[near].max() < bound, v
-    assert vh.frame(220).ref_raw != 0  # the offset between the two x axes is exercised
+    errors = {}
+    for n in (10, 20):
+        h = 1.0 / n
+        m = meshes.triangle_grid(n, n, h)
+        vh = VectorHeatLogMap(m)
+        centre = (n // 2) * (n + 1) + n // 2
+        for name, v, boundary in (("centre", centre, False), ("off-centre", centre - n, False),
+                                  ("boundary", n // 2, True)):
+            frame = vh.frame(v)
+            assert frame.boundary == boundary and frame.basis_error < 1e-12
+            expected_scale = (math.pi if boundary else TWO_PI) / frame.angle_sum
+            assert frame.gc_scale == pytest.approx(expected_scale, rel=1e-12)
+            r, t = vh.compute(v)
+            r0, t0 = plane_polar(m.positions, v, default_reference(m, v))
+            near = (r0 > 0) & (r0 <= 0.3)
+            errors[n, name] = max(measures.angle_difference(t[near], t0[near]).max(), np.abs(r - r0)[near].max())
+            assert errors[n, name] < h * h, (n, name, errors[n, name])
+        assert vh.frame(centre).ref_raw != 0  # the offset between the two x axes is exercised
+    for name in ("centre", "off-centre", "boundary"):
+        assert errors[20, name] <= errors[10, name] / 4, (name, errors[10, name], errors[20, name])
 
 
 @needs_potpourri3d
@@ -307,10 +346,61 @@ def test_vector_heat_mapping_is_intrinsic():
 @needs_potpourri3d
 def test_vector_heat_on_the_cone_apex():
     """Curved, interior source: the mapped angles are the cone's exact polar angles up
-    to the heat method's error (about 1.5e-3 on cone^3)."""
-    m = meshes.cone(3)
-    r_ref, t_ref = experiments.cone_reference(m)
-    e = measures.point_errors(r_ref, t_ref, *polar_everywhere("VHM", m, 0))
-    assert e.a_max < 5e-3 and e.a_avg < 1e-3
+    to the heat method's error, bounded in the mesh spacing h (the longest edge): below
+    h^2 and shrinking under refinement. (Its distances are not compared: near the apex
+    the heat method's distance keeps an error of ~0.07 at every refinement.)"""
+    previous = math.inf
+    for k in (2, 3, 4):
+        m = meshes.cone(k)
+        h = math.sqrt(2) / 2 ** k  # the slant edges, the longest
+        r_ref, t_ref = experiments.cone_reference(m)
+        e = measures.point_errors(r_ref, t_ref, *polar_everywhere("VHM", m, 0))
+        assert e.a_max < h * h and e.a_max < previous, (k, e.a_max)
+        previous = e.a_max
     local = methods.VHM(m).query(0, max_distance=0.5)
     assert 0 < len(local.vertices) < m.n_vertices and local.distance.max() <= 0.5
+
+
+# === Adobe Lagrange's DGPC in DGPC's convention
+
+@needs_lagrange
+def test_lagrange_mapping_on_a_planar_grid():
+    """Lagrange's theta (from ref_dir, in (-pi, pi]) mapped onto ours is the Euclidean
+    polar angle from our theta = 0 edge, at interior, boundary and corner vertices, on a
+    grid whose diagonals alternate (so the seed facets differ); r is the distance.
+    Lagrange's own acos costs it about 1e-8 there."""
+    m = meshes.triangle_grid(12, 12, 0.1, alternating=True)
+    lag = methods.Lagrange(m)
+    for v in (6 * 13 + 6, 6 * 13 + 7, 5, 0, 13 * 13 - 1, 12):
+        r0, t0 = plane_polar(m.positions, v, default_reference(m, v))
+        live = r0 > 0
+        # Lagrange's theta = 0 along our edge (the default), or along anything else.
+        for ref_dir in (None, (0.3, -0.8, 0.2), (-1.0, 0.1, 5.0)):
+            q = lag.query(v, ref_dir=ref_dir)
+            assert len(q.vertices) == m.n_vertices and q.angle.min() >= 0 and q.angle.max() < TWO_PI
+            r, t = on(q, np.arange(m.n_vertices))
+            assert np.abs(r - r0).max() < 1e-12, v
+            assert measures.angle_difference(t[live], t0[live]).max() < 1e-6, (v, ref_dir)
+            if ref_dir is not None:  # so the mapping removed a real offset
+                raw = np.mod(lag.surface.attribute("@polar_angle").data, TWO_PI)
+                assert measures.angle_difference(raw[live], t0[live]).min() > 0.05, (v, ref_dir)
+    # A radius: values on the disk (and its front) only, and the same values there.
+    local = lag.query(6 * 13 + 6, max_distance=0.25)
+    whole = lag.query(6 * 13 + 6)
+    assert 0 < len(local.vertices) < m.n_vertices
+    r_w, t_w = on(whole, local.vertices)
+    inside = local.distance <= 0.25
+    np.testing.assert_allclose(local.distance[inside], r_w[inside], rtol=0, atol=1e-12)
+
+
+@needs_lagrange
+def test_lagrange_on_the_cone_apex_and_cube_corner():
+    """Curved, interior sources with known answers: the mapped angles are the cone's and
+    the cube corner's polar angles (scaled by 2 pi / angle sum, as ours), up to Lagrange's
+    acos error; DGPC gets them to machine precision."""
+    for mesh, reference in ((meshes.cone(3), experiments.cone_reference),
+                            (meshes.cube_corner(6), experiments.cube_corner_reference)):
+        e = measures.point_errors(*reference(mesh), *polar_everywhere("Lagrange", mesh, 0))
+        assert e.d_max < 1e-12 and e.a_max < 1e-6, mesh.name
+        ours = measures.point_errors(*reference(mesh), *polar_everywhere("DGPC", mesh, 0))
+        assert max(ours.d_max, ours.a_max) < 1e-13, mesh.name
