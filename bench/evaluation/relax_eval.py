@@ -316,9 +316,11 @@ def section(experiments) -> str:
         by = {r["method"]: r for r in rows}
         others = [r for r in rows if r["method"] != "ours"]
         out += ["", f"Ours stays on the input surface to {by['ours']['max_d']:.1e} of the diagonal (rounding); the "
-                f"others move off it by {min(r['max_d'] for r in others):.1e} to {max(r['max_d'] for r in others):.1e}. "
+                f"others move off it by {min(r['max_d'] for r in others):.1e} to "
+                f"{max(r['max_d'] for r in others):.1e}. "
                 f"Mean smallest angle: ours {info['base_angle'].mean():.1f}° -> {by['ours']['mean_angle']:.1f}°, "
-                f"3D Laplacian -> {by['3D Laplacian']['mean_angle']:.1f}°, Taubin -> {by['Taubin']['mean_angle']:.1f}°. "
+                f"3D Laplacian -> {by['3D Laplacian']['mean_angle']:.1f}°, "
+                f"Taubin -> {by['Taubin']['mean_angle']:.1f}°. "
                 f"Volume change: ours {by['ours']['volume']:+.1e} (vertices on the surface, chords across it), "
                 f"3D Laplacian {by['3D Laplacian']['volume']:+.1e}, Taubin {by['Taubin']['volume']:+.1e}."]
         out += ["", f"![{info['name']}: histograms](evaluation/relax_{key}_histograms.png)", "",

@@ -182,7 +182,8 @@ int run_info(Args& args) {
 std::string lower_extension(const std::string& path) {
   const size_t dot = path.find_last_of('.');
   std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
@@ -196,7 +197,8 @@ void write_mesh(const dgpc::Mesh& mesh, const std::string& path) {
   if (off) out += "OFF\n" + std::to_string(mesh.n_vertices()) + " " + std::to_string(mesh.n_faces()) + " 0\n";
   for (int v = 0; v < mesh.n_vertices(); ++v) {
     const glm::dvec3& p = mesh.position(v);
-    out.append(line, std::snprintf(line, sizeof line, off ? "%.17g %.17g %.17g\n" : "v %.17g %.17g %.17g\n", p.x, p.y, p.z));
+    const char* format = off ? "%.17g %.17g %.17g\n" : "v %.17g %.17g %.17g\n";
+    out.append(line, std::snprintf(line, sizeof line, format, p.x, p.y, p.z));
   }
   for (int f = 0; f < mesh.n_faces(); ++f) {
     out += off ? std::to_string(mesh.face_size(f)) : std::string("f");
@@ -263,7 +265,8 @@ int run_relax(Args& args) {
   write_mesh(mesh, output);
   report_defects(mesh.defects());
   const dgpc::RelaxStats& st = result.stats;
-  std::fprintf(stderr, "moved=%d kept=%d min_angle_before=%.6f min_angle_after=%.6f max_surface_distance=%.3g ms=%.3f\n",
+  std::fprintf(stderr,
+               "moved=%d kept=%d min_angle_before=%.6f min_angle_after=%.6f max_surface_distance=%.3g ms=%.3f\n",
                st.moved, st.kept, st.before.min_angle, st.after.min_angle, st.max_surface_distance,
                std::chrono::duration<double, std::milli>(t1 - t0).count());
   return 0;

@@ -380,7 +380,8 @@ FaceQuality face_quality(const Mesh& mesh, const std::vector<int>& faces, const 
   double sum_angle = 0.0, sum_ratio = 0.0;
   std::vector<glm::dvec3> corners;
   for (const int f : faces) {
-    if (f < 0 || f >= mesh.n_faces()) throw InvalidInput("face_quality: face " + std::to_string(f) + " is out of range");
+    if (f < 0 || f >= mesh.n_faces())
+      throw InvalidInput("face_quality: face " + std::to_string(f) + " is out of range");
     const int n = mesh.face_size(f);
     corners.resize(n);
     for (int k = 0; k < n; ++k) corners[k] = pos(mesh.corner_vertex(mesh.face_begin(f) + k));

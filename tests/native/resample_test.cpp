@@ -41,7 +41,8 @@ double shortest_edge_at(const Mesh& m, int v) {
 
 double max_displacement(const Mesh& m, const RelaxResult& r) {
   double d = 0.0;
-  for (size_t k = 0; k < r.vertices.size(); ++k) d = std::max(d, glm::length(r.positions[k] - m.position(r.vertices[k])));
+  for (size_t k = 0; k < r.vertices.size(); ++k)
+    d = std::max(d, glm::length(r.positions[k] - m.position(r.vertices[k])));
   return d;
 }
 
@@ -363,7 +364,8 @@ TEST(UpdatePositions, SameResultsAsRebuildingTheMesh) {
   EXPECT_EQ(e1.angle, e2.angle);
   const RelaxResult r1 = relaxer.compute(centre, with_radius(4.0)), r2 = relax(rebuilt, centre, with_radius(4.0));
   EXPECT_EQ(r1.vertices, r2.vertices);
-  for (size_t k = 0; k < r1.positions.size() && k < r2.positions.size(); ++k) EXPECT_EQ(r1.positions[k], r2.positions[k]);
+  for (size_t k = 0; k < r1.positions.size() && k < r2.positions.size(); ++k)
+    EXPECT_EQ(r1.positions[k], r2.positions[k]);
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(-1.0, 15.0);
   for (int k = 0; k < 300; ++k) {
