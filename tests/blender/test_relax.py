@@ -220,3 +220,36 @@ def test_brush_stroke_is_one_undo_step(scene):
         pytest.skip("no undo stack in this background session")
     bpy.ops.ed.undo()
     np.testing.assert_array_equal(positions(bpy.context.active_object.data), before)
+
+
+def test_ngons_work(scene):
+    # A jittered quad grid whose four middle quads are one octagon (its centre vertex left loose).
+    n, h = 8, 0.25
+    w = n + 1
+    rng = np.random.default_rng(2)
+    vertices = [(i * h + (0.06 * rng.uniform(-1, 1) if 0 < i < n and 0 < j < n else 0.0),
+                 j * h + (0.06 * rng.uniform(-1, 1) if 0 < i < n and 0 < j < n else 0.0), 0.0)
+                for j in range(w) for i in range(w)]
+    middle = {(3, 3), (4, 3), (3, 4), (4, 4)}
+    faces = [[j * w + i, j * w + i + 1, (j + 1) * w + i + 1, (j + 1) * w + i]
+             for j in range(n) for i in range(n) if (i, j) not in middle]
+    ring = [(3, 3), (4, 3), (5, 3), (5, 4), (5, 5), (4, 5), (3, 5), (3, 4)]
+    faces.append([j * w + i for i, j in ring])
+    obj = add_object("Ngon", vertices, faces)
+    mesh = obj.data
+    assert max(len(p.vertices) for p in mesh.polygons) == 8
+    values, weights = add_user_data(mesh)
+    before = positions(mesh)
+    select_in_edit_mode(obj, np.ones(len(mesh.vertices), dtype=bool))
+    assert bpy.ops.dgpc.relax_selected(radius=0.9) == {"FINISHED"}
+    bpy.ops.object.mode_set(mode="OBJECT")
+    after = positions(mesh)
+    moved = np.any(after != before, axis=1)
+    assert moved.sum() > 5
+    assert moved[[j * w + i for i, j in ring]].any()  # the octagon's corners move too
+    assert np.all(after[:, 2] == 0.0)
+    assert after[:, :2].min() >= 0.0 and after[:, :2].max() <= n * h
+    check_user_data(mesh, values, weights)
+    stroke = [{"name": "", "location": (1.0, 1.0, 0.0)}]
+    assert bpy.ops.dgpc.relax_brush("EXEC_DEFAULT", stroke=stroke, radius=0.9) == {"FINISHED"}
+    assert np.all(positions(mesh)[:, 2] == 0.0)
