@@ -151,4 +151,21 @@ def remove_menus():
     bpy.types.VIEW3D_MT_object.remove(_object_menu)
 
 
-CLASSES = (DGPC_UL_decals, DGPC_PT_main, DGPC_PT_stack, DGPC_PT_advanced, DGPC_MT_decals)
+class DGPC_PT_relax(bpy.types.Panel):
+    """Relax on Surface: the Edit Mode operator and the brush (relax_ops.py)."""
+
+    bl_label = "Relax on Surface"
+    bl_idname = "DGPC_PT_relax"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "DGPC"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.operator("dgpc.relax_brush", icon="BRUSH_DATA")
+        row = layout.row()
+        row.enabled = context.mode == "EDIT_MESH"
+        row.operator("dgpc.relax_selected")
+
+
+CLASSES = (DGPC_UL_decals, DGPC_PT_main, DGPC_PT_stack, DGPC_PT_advanced, DGPC_MT_decals, DGPC_PT_relax)
