@@ -17,6 +17,8 @@ import bpy
 VERSION = tuple(bpy.app.version)
 
 MAX_UV_MAPS = 8
+# The shader's UV Map node keeps 63 bytes of a UV map's name in every version.
+SHADER_UV_MAP_MAX_BYTES = 63
 # Longest layer names, in UTF-8 bytes, that the running Blender stores as given
 # (None: no limit). 4.x UV maps keep 63 so that the 4-byte prefixes of their
 # selection and pin layers still fit in 67.
@@ -101,6 +103,15 @@ def name_problem(name: str, uv_map: bool) -> str | None:
         what = "UV map" if uv_map else "attribute"
         return (f"{what} name '{name}' is {size} bytes long; Blender {bpy.app.version_string.split()[0]} "
                 f"keeps at most {limit}: choose a shorter UV layer name")
+    return None
+
+
+def shader_uv_map_problem(name: str) -> str | None:
+    """Why a material's UV Map node could not read the UV map `name`, or None."""
+    size = len(name.encode("utf-8"))
+    if size > SHADER_UV_MAP_MAX_BYTES:
+        return (f"UV map name '{name}' is {size} bytes long; a material's UV Map node keeps at most "
+                f"{SHADER_UV_MAP_MAX_BYTES}: choose a shorter UV layer name for a decal image")
     return None
 
 

@@ -4,6 +4,8 @@ The only module that reads or writes mesh data. Nothing here replaces a UV
 layer or attribute other than the ones named by the caller.
 """
 
+from contextlib import contextmanager
+
 import numpy as np
 
 from . import bl_compat, core
@@ -45,11 +47,13 @@ def _uv_layer_problem(mesh, name: str) -> str | None:
     """Why the UV layer `name` cannot be written, or None."""
     if mesh.uv_layers.get(name) is not None:
         return None
-    if name in mesh.attributes:
+    # Lookups by name only: a name that an old Blender cut inside a UTF-8 sequence
+    # must not make every later stamp fail when it is decoded.
+    if mesh.attributes.get(name) is not None:
         return f"'{name}' is already a non-UV attribute of the mesh; choose another UV layer name"
-    if len(mesh.uv_layers) >= 8:
-        return f"cannot add UV layer '{name}': the mesh already has the maximum of 8 UV maps"
-    return None
+    if len(mesh.uv_layers) >= bl_compat.MAX_UV_MAPS:
+        return f"cannot add UV layer '{name}': the mesh already has the maximum of {bl_compat.MAX_UV_MAPS} UV maps"
+    return bl_compat.name_problem(name, uv_map=True)
 
 
 def _attribute_problem(mesh, name: str, data_type: str, domain: str) -> str | None:
@@ -58,12 +62,15 @@ def _attribute_problem(mesh, name: str, data_type: str, domain: str) -> str | No
     if attr is not None and (attr.data_type != data_type or attr.domain != domain):
         return (f"attribute '{name}' already exists as {attr.data_type} on {attr.domain}; "
                 "choose another UV layer name to stamp")
-    return None
+    if attr is None and mesh.uv_layers.get(name) is not None:  # 3.4 lists UV maps apart from attributes
+        return f"'{name}' is already a UV map of the mesh; choose another UV layer name to stamp"
+    return None if attr is not None else bl_compat.name_problem(name, uv_map=False)
 
 
 def check_names(mesh, uv_layer: str, color_name: str | None, point_names: tuple) -> None:
     """Refuse, before anything is written, names that belong to the user's data
-    of another kind, and a UV map that cannot be added."""
+    of another kind, names the running Blender would not keep as given (too long
+    for it), and a UV map that cannot be added."""
     problems = [_uv_layer_problem(mesh, uv_layer)]
     problems += [_attribute_problem(mesh, n, "FLOAT", "POINT") for n in point_names]
     if color_name is not None:
@@ -85,6 +92,10 @@ def write_uv(mesh, name: str, uv: np.ndarray, make_active: bool = False) -> None
     layer = layers.get(name)
     if layer is None:
         layer = layers.new(name=name, do_init=False)
+        if layer is None or layer.name != name:  # checked above; never write under another name
+            if layer is not None:
+                layers.remove(layer)
+            raise ValueError(f"Blender did not add the UV map '{name}' under that name")
     bl_compat.write_uv(mesh, layer, np.ascontiguousarray(uv, dtype=np.float32).ravel())
     if make_active:
         layers.active = layer
@@ -104,7 +115,14 @@ def _own_attribute(mesh, name: str, data_type: str, domain: str):
     if problem:
         raise ValueError(problem)
     attr = mesh.attributes.get(name)
-    return attr if attr is not None else mesh.attributes.new(name=name, type=data_type, domain=domain)
+    if attr is not None:
+        return attr
+    attr = mesh.attributes.new(name=name, type=data_type, domain=domain)
+    if attr is None or attr.name != name:  # checked above; never write under another name
+        if attr is not None:
+            mesh.attributes.remove(attr)
+        raise ValueError(f"Blender did not add the attribute '{name}' under that name")
+    return attr
 
 
 def write_corner_colors(mesh, name: str, colors: np.ndarray, show: bool = True) -> None:
@@ -120,3 +138,33 @@ def write_corner_colors(mesh, name: str, colors: np.ndarray, show: bool = True) 
 def write_point_floats(mesh, name: str, values: np.ndarray) -> None:
     attr = _own_attribute(mesh, name, "FLOAT", "POINT")
     attr.data.foreach_set("value", np.ascontiguousarray(values, dtype=np.float32))
+
+
+@contextmanager
+def undo_new_layers_on_error(mesh, uv_layer: str, attribute_names: tuple):
+    """Should a write fail (the names were checked, so it should not), remove the
+    layers it added and restore the active UV maps and colour attribute: a failed
+    stamp leaves no half-written data behind. Layers that existed keep what they had
+    been given."""
+    layers, colors = mesh.uv_layers, mesh.color_attributes
+    had_uv = layers.get(uv_layer) is not None
+    had = {n for n in attribute_names if mesh.attributes.get(n) is not None}
+    active = layers.active.name if layers.active else None
+    render = next((l.name for l in layers if l.active_render), None)
+    active_color = colors.active_color.name if colors.active_color else None
+    try:
+        yield
+    except BaseException:
+        for n in attribute_names:
+            attr = mesh.attributes.get(n)
+            if n not in had and attr is not None:
+                mesh.attributes.remove(attr)
+        if not had_uv and layers.get(uv_layer) is not None:
+            layers.remove(layers[uv_layer])
+        if active is not None and layers.get(active) is not None:
+            layers.active = layers[active]
+        if render is not None and layers.get(render) is not None:
+            layers[render].active_render = True
+        if active_color is not None and colors.get(active_color) is not None:
+            colors.active_color = colors[active_color]
+        raise

@@ -17,10 +17,28 @@ def _output_node(tree):
     return (active or outputs or [None])[0]
 
 
+TAG = "dgpc_decal"  # custom property of the decal's nodes: "<role>:<UV layer>"
+
+
+def check_uv_layer(uv_layer: str) -> None:
+    """Refuse a UV layer that a decal material cannot read (ValueError): the UV Map
+    node keeps fewer bytes of a name than the mesh may. Call before stamping."""
+    problem = bl_compat.shader_uv_map_problem(uv_layer)
+    if problem:
+        raise ValueError(problem)
+
+
+def _decal_node(tree, uv_layer: str, role: str):
+    """This layer's decal node of `role`: tagged, or (files from before the tag) named."""
+    tag = f"{role}:{uv_layer}"
+    return next((n for n in tree.nodes if n.get(TAG) == tag), None) or tree.nodes.get(f"DGPC {uv_layer} {role}")
+
+
 def add_decal_layer(obj, image, uv_layer: str) -> list:
     """Mix `image` (a bpy.types.Image) over every material of `obj`, read through
     `uv_layer`. A material without nodes gets them; an object without material gets
     one. Re-stamping the same layer reuses its nodes. Returns the materials touched."""
+    check_uv_layer(uv_layer)
     if not obj.material_slots:
         obj.data.materials.append(bpy.data.materials.new(f"{obj.name} Base"))
     touched = []
@@ -39,7 +57,7 @@ def add_decal_layer(obj, image, uv_layer: str) -> list:
                 principled.inputs["Base Color"].default_value = colour
         tree = mat.node_tree
         prefix = f"DGPC {uv_layer} "
-        tex = tree.nodes.get(prefix + "Image")
+        tex = _decal_node(tree, uv_layer, "Image")
         if tex is not None:  # this layer's decal already mixes here: swap the image
             tex.image = image
             touched.append(mat)
@@ -50,16 +68,20 @@ def add_decal_layer(obj, image, uv_layer: str) -> list:
         below = output.inputs["Surface"].links[0].from_socket if output.inputs["Surface"].is_linked else None
 
         uv = tree.nodes.new("ShaderNodeUVMap")
-        uv.name = prefix + "UV"
+        uv.name = prefix + "UV"  # Blender keeps 63 bytes of a node name: the tag finds it
+        uv[TAG] = "UV:" + uv_layer
         uv.uv_map = uv_layer
         tex = tree.nodes.new("ShaderNodeTexImage")
         tex.name = prefix + "Image"
+        tex[TAG] = "Image:" + uv_layer
         tex.image = image
         tex.extension = "CLIP"  # transparent outside [0, 1]: the image does not repeat
         decal = tree.nodes.new("ShaderNodeBsdfPrincipled")
         decal.name = prefix + "Shader"
+        decal[TAG] = "Shader:" + uv_layer
         mix = tree.nodes.new("ShaderNodeMixShader")
         mix.name = prefix + "Mix"
+        mix[TAG] = "Mix:" + uv_layer
         tree.links.new(uv.outputs["UV"], tex.inputs["Vector"])
         tree.links.new(tex.outputs["Color"], decal.inputs["Base Color"])
         tree.links.new(tex.outputs["Alpha"], mix.inputs[0])

@@ -66,6 +66,9 @@ def stamp_object(obj, request: StampRequest, context=None) -> StampReport:
     vertex = request.vertex
     if was_edit and vertex is None:
         vertex = _edit_mode_vertex(obj)
+    # Sculpt Mode with dynamic topology: leaving the mode ends Dyntopo, and coming
+    # back turns it on again only in some versions (it finds the decal's layers).
+    dyntopo = mode == "SCULPT" and obj.use_dynamic_topology_sculpting
     if mode != "OBJECT":
         # Edit (and Sculpt) Mode data lives elsewhere; one switch writes it back to
         # the mesh (Blender needs that anyway before mesh arrays can be read or written).
@@ -75,6 +78,8 @@ def stamp_object(obj, request: StampRequest, context=None) -> StampReport:
     finally:
         if mode != "OBJECT":
             bpy.ops.object.mode_set(mode=mode)
+            if dyntopo and not obj.use_dynamic_topology_sculpting:
+                bpy.ops.sculpt.dynamic_topology_toggle()
 
 
 def _stamp(obj, request, vertex, was_edit, context) -> StampReport:
@@ -117,11 +122,12 @@ def _stamp(obj, request, vertex, was_edit, context) -> StampReport:
                                   strict=s.strict, up_is_hint=s.up_is_hint, mirror=np.linalg.det(linear) < 0)
     result = core.stamp(CACHE, arrays, where, settings, with_colors=request.write_colors, key=mesh.as_pointer())
 
-    bl_mesh.write_uv(mesh, request.uv_layer, result.corner_uv, make_active=request.make_active)
-    if request.write_colors:
-        bl_mesh.write_corner_colors(mesh, color_name, result.corner_color)
-    bl_mesh.write_point_floats(mesh, distance_name, result.vertex_distance)
-    bl_mesh.write_point_floats(mesh, angle_name, result.vertex_angle)
+    with bl_mesh.undo_new_layers_on_error(mesh, request.uv_layer, (color_name, distance_name, angle_name)):
+        bl_mesh.write_uv(mesh, request.uv_layer, result.corner_uv, make_active=request.make_active)
+        if request.write_colors:
+            bl_mesh.write_corner_colors(mesh, color_name, result.corner_color)
+        bl_mesh.write_point_floats(mesh, distance_name, result.vertex_distance)
+        bl_mesh.write_point_floats(mesh, angle_name, result.vertex_angle)
     mesh.update()
 
     warnings = []

@@ -315,3 +315,116 @@ def test_shared_materials_are_not_changed_for_other_objects(scene, tmp_path):
     assert b.material_slots[0].material is shared
     # Untouched (Blender 5.0 gives new materials a node tree of their own).
     assert shared.node_tree is None or not any(n.name.startswith("DGPC") for n in shared.node_tree.nodes)
+
+
+# === Names: checked against the running Blender before anything is written.
+
+def mesh_state(mesh):
+    """Everything a refused stamp must leave as it was: the layers by name and kind,
+    the active and render UV maps, the shown colour attribute, the UV data."""
+    return {
+        "attributes": sorted((a.name, a.data_type, a.domain) for a in mesh.attributes),
+        "uv_layers": [l.name for l in mesh.uv_layers],
+        "active_uv": mesh.uv_layers.active.name if mesh.uv_layers.active else None,
+        "render_uv": [l.name for l in mesh.uv_layers if l.active_render],
+        "active_color": mesh.color_attributes.active_color.name if mesh.color_attributes.active_color else None,
+        "uv_data": {l.name: corner_uvs(mesh, l.name).tobytes() for l in mesh.uv_layers},
+    }
+
+
+def stamp_refused_or_kept(obj, name, **kwargs):
+    """Stamp into `name`; either it is refused, naming the byte length, and nothing
+    changed, or every name is stored exactly as given. Returns whether it was refused."""
+    mesh = obj.data
+    before = mesh_state(mesh)
+    try:
+        stamp(size=1.0, base="CURSOR", uv_layer=name, **kwargs)
+    except RuntimeError as error:
+        assert "bytes long" in str(error) and "choose a shorter UV layer name" in str(error), error
+        assert mesh_state(mesh) == before
+        return True
+    assert mesh.uv_layers.get(name) is not None
+    assert [l.name for l in mesh.uv_layers if l.name.startswith(name[:4])] == [name]  # no cut, no ".001"
+    written = [f"{name}_distance", f"{name}_angle"] + ([f"{name}_distortion"] if kwargs.get("write_colors", True) else [])
+    for attr in written:
+        assert mesh.attributes.get(attr) is not None, attr
+    added = {a.name for a in mesh.attributes} - {a[0] for a in before["attributes"]}
+    assert added <= {name, *written}, added  # nothing under another name
+    return False
+
+
+@pytest.mark.parametrize("name, refused_below_5", [
+    ("U" * 70, True),                     # past 3.4's 63 and 4.x's 63-byte UV maps
+    ("U" * 57, True),                     # fits as a UV map; its _distortion (68 bytes) does not, before 5.0
+    ("U" * 52, False),                    # _distortion is 63 bytes: fits everywhere
+    ("\U0001F600" * 16, True),            # 64 bytes: 3.4 would cut the last emoji in half
+    ("\U0001F600" * 13, False),           # 52 bytes
+])
+def test_names_too_long_for_this_blender_are_refused_before_any_write(scene, name, refused_below_5):
+    obj = grid_object(n=4, h=0.5)
+    obj.data.uv_layers.new(name="UVMap")
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    for _ in range(2):  # a retry changes nothing either, and a kept name stamps again
+        refused = stamp_refused_or_kept(obj, name)
+        assert refused == (refused_below_5 and bpy.app.version < (5, 0, 0))
+    assert stamp(size=1.0, base="CURSOR") == {"FINISHED"}  # later stamps work (no broken UTF-8 name)
+
+
+def test_a_name_that_fits_without_colours(scene):
+    # Only _distortion is too long before 5.0 (3.4: 54 + 11 > 63, 4.x: 57 + 11 > 67),
+    # and no colours are written.
+    obj = grid_object(n=4, h=0.5)
+    name = "U" * (54 if bpy.app.version < (4, 0, 0) else 57)
+    assert stamp_refused_or_kept(obj, name) == (bpy.app.version < (5, 0, 0))
+    assert not stamp_refused_or_kept(obj, name, write_colors=False)
+
+
+def test_uv_map_named_like_a_derived_attribute_is_refused(scene):
+    for taken in ("Decal_distortion", "Decal_distance", "Decal_angle"):
+        bpy.ops.wm.read_factory_settings(use_empty=True)
+        addon_utils.enable("dgpc_decal", default_set=False)
+        obj = grid_object(n=4, h=0.5)
+        obj.data.uv_layers.new(name=taken)
+        before = mesh_state(obj.data)
+        with pytest.raises(RuntimeError, match=f"'{taken}' (is )?already"):
+            stamp(size=1.0, base="CURSOR")
+        assert mesh_state(obj.data) == before
+    addon_utils.disable("dgpc_decal", default_set=False)
+
+
+def test_sculpt_mode_and_dyntopo_stay_as_they_were(scene):
+    obj = grid_object(n=6, h=0.5)
+    scene.cursor.location = (1.5, 1.5, 0.0)
+    bpy.ops.object.mode_set(mode="SCULPT")
+    bpy.ops.sculpt.dynamic_topology_toggle()
+    assert obj.use_dynamic_topology_sculpting
+    for _ in range(2):
+        assert stamp(size=1.0, base="CURSOR") == {"FINISHED"}
+        assert obj.mode == "SCULPT" and obj.use_dynamic_topology_sculpting
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert (corner_uvs(obj.data, "Decal")[:, 0] != -1.0).any()
+    # Without Dyntopo, Sculpt Mode stays without it.
+    bpy.ops.object.mode_set(mode="SCULPT")
+    if obj.use_dynamic_topology_sculpting:  # 5.x turns it back on when entering the mode
+        bpy.ops.sculpt.dynamic_topology_toggle()
+    assert stamp(size=1.0, base="CURSOR") == {"FINISHED"}
+    assert obj.mode == "SCULPT" and not obj.use_dynamic_topology_sculpting
+    bpy.ops.object.mode_set(mode="OBJECT")
+
+
+def test_decal_material_with_a_long_uv_name(scene):
+    from dgpc_decal import material
+
+    obj = grid_object(n=2)
+    image = bpy.data.images.new("img", 4, 4)
+    name = "L" * 60  # the nodes' names ("DGPC <name> Image") are cut at 63 bytes
+    for _ in range(2):  # a second stamp of the layer reuses its nodes
+        material.add_decal_layer(obj, image, name)
+        nodes = obj.material_slots[0].material.node_tree.nodes
+        assert sum(n.bl_idname == "ShaderNodeUVMap" for n in nodes) == 1
+        assert next(n for n in nodes if n.bl_idname == "ShaderNodeUVMap").uv_map == name
+    # A UV Map node keeps 63 bytes in every version: refused before the material changes.
+    count = len(nodes)
+    with pytest.raises(ValueError, match="UV Map node keeps at most 63"):
+        material.add_decal_layer(obj, image, "L" * 64)
+    assert len(obj.material_slots[0].material.node_tree.nodes) == count
