@@ -4,9 +4,11 @@
     .venv/bin/python blender_scripts/bench_addon.py [N]            # bpy 4.x
 
 Builds an N x N quad grid (default 1000: 1M vertices) with a gentle wave, then
-stamps a decal of 0.1 x the bounding-box diagonal at its centre: the first stamp
-(which builds the native mesh), repeated stamps (cached topology), a breakdown of
-one stamp, and the same in Edit Mode. Prints `name,ms` lines.
+stamps a decal of 0.1 x the bounding-box diagonal at its centre, as the UI calls
+the operator (with its undo step): the first stamp (which builds the native
+mesh), repeated stamps (cached topology), the floor of a repeated stamp (an
+operator with the same mesh reads and writes and the same undo step, computing
+nothing), a breakdown of one stamp, and the same in Edit Mode. Prints `name,ms` lines.
 """
 
 import os
@@ -48,6 +50,38 @@ def wave_grid(n):
     return obj
 
 
+class DGPC_OT_bench_floor(bpy.types.Operator):
+    """What a repeated stamp costs Blender: the stamp's reads and writes of mesh data,
+    and its undo step, with the last stamp's results and no computation."""
+
+    bl_idname = "dgpc.bench_floor"
+    bl_label = "Stamp floor"
+    bl_options = {"REGISTER", "UNDO"}
+
+    result = None  # a core.StampResult
+
+    def execute(self, context):
+        mesh = context.active_object.data
+        names = stamping.attribute_names("Decal")
+        bl_mesh.check_names(mesh, "Decal", names[0], names[1:])
+        bl_mesh.read_arrays(mesh, known=stamping.CACHE.known_arrays(mesh.as_pointer()))
+        r = DGPC_OT_bench_floor.result
+        bl_mesh.write_uv(mesh, "Decal", r.corner_uv)
+        bl_mesh.write_corner_colors(mesh, names[0], r.corner_color)
+        bl_mesh.write_point_floats(mesh, names[1], r.vertex_distance)
+        bl_mesh.write_point_floats(mesh, names[2], r.vertex_angle)
+        mesh.update()
+        return {"FINISHED"}
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            return next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
+    except (OSError, StopIteration):
+        return "unknown"
+
+
 def ms(f):
     t0 = time.perf_counter()
     f()
@@ -64,14 +98,25 @@ def main(argv):
     size = 0.1 * diag
     bpy.context.scene.cursor.location = (0.5, 0.5, 0.0)
     print(f"blender,{bpy.app.version_string}")
+    print(f"cpu,{cpu_model()}")
     print(f"vertices,{len(mesh.vertices)}")
     print(f"corners,{len(mesh.loops)}")
 
-    stamp = lambda: bpy.ops.dgpc.stamp_decal("EXEC_DEFAULT", size=size, base="CURSOR")  # noqa: E731
+    bpy.utils.register_class(DGPC_OT_bench_floor)
+    bpy.ops.ed.undo_push(message="start")  # background Blender starts without an undo stack
+    # As the UI calls operators: with an undo step (the second positional argument).
+    stamp = lambda: bpy.ops.dgpc.stamp_decal("EXEC_DEFAULT", True, size=size, base="CURSOR")  # noqa: E731
+    floor = lambda: bpy.ops.dgpc.bench_floor("EXEC_DEFAULT", True)  # noqa: E731
     stamping.CACHE.clear()
     print(f"first_stamp_ms,{ms(stamp):.1f}")
-    repeats = [ms(stamp) for _ in range(5)]
+    DGPC_OT_bench_floor.result = core.stamp(stamping.CACHE, bl_mesh.read_arrays(mesh), core.BasePoint(point=(0.5, 0.5, 0.0)),
+                                            core.StampSettings(size=size), key=mesh.as_pointer())
+    repeats, floors = [], []
+    for _ in range(5):  # interleaved, so that both see the same machine
+        repeats.append(ms(stamp))
+        floors.append(ms(floor))
     print(f"repeat_stamp_ms_median,{statistics.median(repeats):.1f}")
+    print(f"repeat_floor_ms,{statistics.median(floors):.1f}")
 
     # One stamp, step by step (cached native mesh).
     arrays = None
@@ -99,6 +144,10 @@ def main(argv):
     print(f"enter_edit_mode_ms,{ms(lambda: bpy.ops.object.mode_set(mode='EDIT')):.1f}")
     print(f"edit_mode_stamp_ms,{ms(stamp):.1f}")
     print(f"leave_edit_mode_ms,{ms(lambda: bpy.ops.object.mode_set(mode='OBJECT')):.1f}")
+    sys.stdout.flush()
+    bpy.utils.unregister_class(DGPC_OT_bench_floor)
+    addon_utils.disable("dgpc_decal", default_set=False)
+    bpy.ops.wm.read_factory_settings(use_empty=True)  # frees the undo steps (bpy 4.5 can hang at exit with them)
 
 
 if __name__ == "__main__":

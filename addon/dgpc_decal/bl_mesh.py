@@ -24,6 +24,7 @@ def read_arrays(mesh, known: core.MeshArrays | None = None) -> core.MeshArrays:
     if arrays.same_faces_as(known, n_faces):
         # Face starts have no bulk path (~30 ms at 1M faces); these 2 reads cost ~3 ms.
         arrays.face_offsets = known.face_offsets
+        arrays.faces_verified_against = known
         return arrays
     offsets = np.empty(n_faces + 1, dtype=np.int32)
     bl_compat.read_face_starts(mesh, offsets[:-1])

@@ -54,6 +54,9 @@ class MeshArrays:
     # 4.x): with the corner vertices they fix the faces (see same_faces_as).
     corner_edges: np.ndarray | None = None
     edge_vertices: np.ndarray | None = None
+    # The arrays whose faces these were found equal to (same_faces_as), which spares
+    # same_as comparing the corners again.
+    faces_verified_against: "MeshArrays | None" = field(default=None, repr=False, compare=False)
 
     def same_faces_as(self, other: "MeshArrays | None", n_faces: int) -> bool:
         """Whether `other`'s (validated) face offsets hold for these corners in
@@ -82,9 +85,10 @@ class MeshArrays:
         return MeshArrays(np.asarray(positions), offsets, np.asarray(corner_vertices))
 
     def same_as(self, other: "MeshArrays") -> bool:
-        return all(a.shape == b.shape and np.array_equal(a, b) for a, b in (
-            (self.positions, other.positions), (self.face_offsets, other.face_offsets),
-            (self.corner_vertices, other.corner_vertices)))
+        pairs = [(self.positions, other.positions)]
+        if self.faces_verified_against is not other and other.faces_verified_against is not self:
+            pairs += [(self.face_offsets, other.face_offsets), (self.corner_vertices, other.corner_vertices)]
+        return all(a is b or (a.shape == b.shape and np.array_equal(a, b)) for a, b in pairs)
 
 
 @dataclass
@@ -206,16 +210,18 @@ def distortion_colors(sigma, folded, inside) -> np.ndarray:
     scaled by the largest |sigma| inside the decal (at least SIGMA_FLOOR, so that
     float32 noise on a flat surface stays white); black where folded; neutral outside."""
     sigma = np.asarray(sigma, dtype=float)
-    colors = np.tile(np.asarray(NEUTRAL, dtype=np.float32), (len(sigma), 1))
+    folded, inside = np.asarray(folded, dtype=bool), np.asarray(inside, dtype=bool)
     live = inside & ~folded
     scale = max(float(np.max(np.abs(sigma[live]))) if np.any(live) else 0.0, SIGMA_FLOOR)
-    t = np.clip(np.abs(sigma) / scale, 0.0, 1.0)
-    white = np.ones((len(sigma), 3))
-    stretch = np.stack([1 - t, 1 - t, np.ones_like(t)], axis=1)     # towards blue
-    compress = np.stack([np.ones_like(t), 1 - t, 1 - t], axis=1)    # towards red
-    rgb = np.where((sigma > 0)[:, None], stretch, np.where((sigma < 0)[:, None], compress, white))
-    colors[live, :3] = rgb[live]
-    colors[inside & folded] = FOLDED
+    # Stretch fades red and green (towards blue), compression green and blue (towards
+    # red), both by t = |sigma| / scale; at sigma = 0, t = 0 and both are white.
+    fade = (1.0 - np.minimum(np.abs(sigma) / scale, 1.0)).astype(np.float32)
+    colors = filled_rows(len(sigma), NEUTRAL)
+    colors[:, 0] = np.where(live, np.where(sigma > 0, fade, np.float32(1)), colors[:, 0])
+    colors[:, 1] = np.where(live, fade, colors[:, 1])
+    colors[:, 2] = np.where(live, np.where(sigma < 0, fade, np.float32(1)), colors[:, 2])
+    colors[:, 3] = np.where(live, np.float32(1), colors[:, 3])
+    row_words(colors)[inside & folded] = row_words(np.array([FOLDED], np.float32))[0]
     return colors
 
 
@@ -226,33 +232,37 @@ def _uniform_size(face_sizes) -> int:
     return int(face_sizes[0])
 
 
-def per_face_bounds(uv, face_sizes):
-    """Per face (corners consecutive, face by face): the lower and upper corners
-    of its UV box, and its corners' least distance from the centre (0.5, 0.5) in
-    the max norm. Faces of one size (all quads, all triangles) reduce along a
-    reshaped axis, several times faster than reduceat."""
-    # Elementwise minima and maxima: numpy reduces along short axes (2 or 4) slowly.
-    k = _uniform_size(face_sizes)
-    reach = np.maximum(np.abs(uv[:, 0] - 0.5), np.abs(uv[:, 1] - 0.5))
-    if k:
-        per_face, per_reach = uv.reshape(-1, k, 2), reach.reshape(-1, k)
-        lo, hi, least = per_face[:, 0].copy(), per_face[:, 0].copy(), per_reach[:, 0].copy()
-        for c in range(1, k):
-            np.minimum(lo, per_face[:, c], out=lo)
-            np.maximum(hi, per_face[:, c], out=hi)
-            np.minimum(least, per_reach[:, c], out=least)
-        return lo, hi, least
-    if len(face_sizes) == 0:
-        return np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0)
-    starts = np.concatenate(([0], np.cumsum(face_sizes)[:-1])).astype(np.int64)
-    return (np.minimum.reduceat(uv, starts, axis=0), np.maximum.reduceat(uv, starts, axis=0),
-            np.minimum.reduceat(reach, starts))
-
-
 def repeat_per_corner(values, face_sizes):
     """values (per face, first axis) repeated for each of the face's corners."""
     k = _uniform_size(face_sizes)
     return np.repeat(values, k, axis=0) if k else np.repeat(values, face_sizes, axis=0)
+
+
+def face_flags(uv, face_sizes, near_reach: float):
+    """Per face (corners consecutive, face by face): whether its UV box meets the
+    unit square, and whether some corner lies within `near_reach` of the centre
+    (0.5, 0.5) in the max norm. From one byte per corner: a face misses the square
+    exactly when all its corners lie beyond one of its four sides, so the bitwise
+    AND over its corners of their side bits (and of a 'far' bit) tells both.
+    Faces of one size (all quads, all triangles) combine along a reshaped axis."""
+    u, v = uv[:, 0], uv[:, 1]
+    codes = (u < 0.0).view(np.uint8)
+    codes |= (u > 1.0).view(np.uint8) << 1
+    codes |= (v < 0.0).view(np.uint8) << 2
+    codes |= (v > 1.0).view(np.uint8) << 3
+    codes |= ((np.abs(u - 0.5) > near_reach) | (np.abs(v - 0.5) > near_reach)).view(np.uint8) << 4
+    k = _uniform_size(face_sizes)
+    if k:
+        per_face = codes.reshape(-1, k)
+        common = per_face[:, 0].copy()
+        for c in range(1, k):
+            common &= per_face[:, c]
+    elif len(face_sizes) == 0:
+        common = np.zeros(0, dtype=np.uint8)
+    else:
+        starts = np.concatenate(([0], np.cumsum(face_sizes)[:-1])).astype(np.int64)
+        common = np.bitwise_and.reduceat(codes, starts)
+    return (common & 0x0F) == 0, (common & 0x10) == 0
 
 
 def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: StampSettings,
@@ -303,12 +313,11 @@ def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: Stamp
     # counts only near the square: far away (beyond a cut locus, e.g. the far side
     # of a cube) its reversed UV polygon can wrap around the square, and it would
     # show a mirrored copy of the image. Those faces get OUTSIDE_UV instead.
-    face_sizes = np.diff(arrays.face_offsets)[decal["faces"]]
+    faces = decal["faces"]
+    face_sizes = arrays.face_offsets[faces + 1] - arrays.face_offsets[faces]
     uv = decal["uv"]
-    lo, hi, reach = per_face_bounds(uv, face_sizes)
-    near = reach <= 0.5 * (1.0 + settings.margin)
+    overlaps, near = face_flags(uv, face_sizes, 0.5 * (1.0 + settings.margin))
     folded = decal["folded"]
-    overlaps = (lo[:, 0] <= 1.0) & (lo[:, 1] <= 1.0) & (hi[:, 0] >= 0.0) & (hi[:, 1] >= 0.0)
     inside = overlaps & (~folded | near)
     kept_faces = ~(overlaps & folded & ~near)
     every = bool(kept_faces.all())  # the common case: no far folded face to drop

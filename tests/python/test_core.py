@@ -219,22 +219,23 @@ def test_isolated_vertex_source_reaches_nothing():
     assert r.vertex_distance[9] == 0 and (r.vertex_distance[:9] == core.UNREACHED_DISTANCE).all()
 
 
-def test_per_face_bounds_agree_for_uniform_and_mixed_sizes():
+def test_face_flags_agree_with_the_face_boxes_for_uniform_and_mixed_sizes():
     rng = np.random.default_rng(3)
-    for sizes in ([4] * 5, [3, 4, 6, 3], [3] * 7):
+    for sizes in ([4] * 50, [3, 4, 6, 3] * 10, [3] * 70):
         sizes = np.array(sizes)
         uv = rng.uniform(-1.0, 2.0, size=(sizes.sum(), 2))
-        lo, hi, reach = core.per_face_bounds(uv, sizes)
+        uv[:8] = [[1.0, 0.5], [1.5, 0.5], [2.0, 2.0], [1.2, 0.0], [0.0, 0.0], [-0.5, 1.0], [0.5, 1.0], [1.0, 1.0]]
+        overlaps, near = core.face_flags(uv, sizes, 0.6)
         starts = np.concatenate(([0], np.cumsum(sizes)[:-1]))
         for f, (s, n) in enumerate(zip(starts, sizes)):
             corners = uv[s:s + n]
-            np.testing.assert_array_equal(lo[f], corners.min(axis=0))
-            np.testing.assert_array_equal(hi[f], corners.max(axis=0))
-            assert reach[f] == np.abs(corners - 0.5).max(axis=1).min()
+            lo, hi = corners.min(axis=0), corners.max(axis=0)  # the face's UV box meets [0, 1]^2
+            assert overlaps[f] == bool((lo <= 1.0).all() and (hi >= 0.0).all()), f
+            assert near[f] == bool(np.abs(corners - 0.5).max(axis=1).min() <= 0.6), f
         repeated = core.repeat_per_corner(np.arange(len(sizes)), sizes)
         np.testing.assert_array_equal(repeated, np.repeat(np.arange(len(sizes)), sizes))
-    lo, hi, reach = core.per_face_bounds(np.zeros((0, 2)), np.zeros(0, dtype=int))
-    assert lo.shape == (0, 2) and reach.shape == (0,)
+    overlaps, near = core.face_flags(np.zeros((0, 2)), np.zeros(0, dtype=int), 0.5)
+    assert overlaps.shape == (0,) and near.shape == (0,)
 
 
 def test_row_words_move_whole_rows():
