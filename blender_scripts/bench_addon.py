@@ -82,10 +82,18 @@ def cpu_model():
         return "unknown"
 
 
-def ms(f):
-    t0 = time.perf_counter()
+CPU = {}  # name -> CPU milliseconds (all threads) of the last ms(f, name) call
+
+
+def ms(f, name=None):
+    """Wall milliseconds of f(); with `name`, its process CPU time goes to CPU[name]
+    (steadier than wall time on a shared host)."""
+    c0, t0 = time.process_time(), time.perf_counter()
     f()
-    return 1000 * (time.perf_counter() - t0)
+    wall = 1000 * (time.perf_counter() - t0)
+    if name:
+        CPU.setdefault(name, []).append(1000 * (time.process_time() - c0))
+    return wall
 
 
 def main(argv):
@@ -108,15 +116,18 @@ def main(argv):
     stamp = lambda: bpy.ops.dgpc.stamp_decal("EXEC_DEFAULT", True, size=size, base="CURSOR")  # noqa: E731
     floor = lambda: bpy.ops.dgpc.bench_floor("EXEC_DEFAULT", True)  # noqa: E731
     stamping.CACHE.clear()
-    print(f"first_stamp_ms,{ms(stamp):.1f}")
+    print(f"first_stamp_ms,{ms(stamp, 'first_stamp'):.1f}")
     DGPC_OT_bench_floor.result = core.stamp(stamping.CACHE, bl_mesh.read_arrays(mesh), core.BasePoint(point=(0.5, 0.5, 0.0)),
                                             core.StampSettings(size=size), key=mesh.as_pointer())
     repeats, floors = [], []
     for _ in range(5):  # interleaved, so that both see the same machine
-        repeats.append(ms(stamp))
-        floors.append(ms(floor))
+        repeats.append(ms(stamp, "repeat_stamp"))
+        floors.append(ms(floor, "repeat_floor"))
     print(f"repeat_stamp_ms_median,{statistics.median(repeats):.1f}")
     print(f"repeat_floor_ms,{statistics.median(floors):.1f}")
+    print(f"repeat_above_floor_ms,{statistics.median(r - f for r, f in zip(repeats, floors)):.1f}")
+    for name in ("first_stamp", "repeat_stamp", "repeat_floor"):
+        print(f"  {name}_cpu_ms,{statistics.median(CPU[name]):.1f}")
 
     # One stamp, step by step (cached native mesh).
     arrays = None

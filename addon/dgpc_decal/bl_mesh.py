@@ -20,7 +20,8 @@ def read_arrays(mesh, known: core.MeshArrays | None = None) -> core.MeshArrays:
     corner_vertices = np.empty(n_corners, dtype=np.int32)
     # 4.0+: bulk copies of generic attributes, ~100x faster than the per-element paths.
     corner_edges, edge_vertices = bl_compat.read_mesh(mesh, co, corner_vertices)
-    arrays = core.MeshArrays(co.reshape(n, 3), None, corner_vertices, corner_edges, edge_vertices)
+    # Read afresh for this call and held by no one else: a cache may keep them.
+    arrays = core.MeshArrays(co.reshape(n, 3), None, corner_vertices, corner_edges, edge_vertices, handed_over=True)
     if arrays.same_faces_as(known, n_faces):
         # Face starts have no bulk path (~30 ms at 1M faces); these 2 reads cost ~3 ms.
         arrays.face_offsets = known.face_offsets

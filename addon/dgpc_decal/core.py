@@ -57,6 +57,9 @@ class MeshArrays:
     # The arrays whose faces these were found equal to (same_faces_as), which spares
     # same_as comparing the corners again.
     faces_verified_against: "MeshArrays | None" = field(default=None, repr=False, compare=False)
+    # Whether the caller gives up these arrays (never changes them again): a cache
+    # may then keep them instead of copies.
+    handed_over: bool = field(default=False, repr=False, compare=False)
 
     def same_faces_as(self, other: "MeshArrays | None", n_faces: int) -> bool:
         """Whether `other`'s (validated) face offsets hold for these corners in
@@ -134,10 +137,11 @@ class _Entry:
         with ThreadPoolExecutor(max_workers=1) as pool:
             building = pool.submit(dgpc.Mesh, arrays.positions, arrays.face_offsets, arrays.corner_vertices,
                                    strict=strict)
-            copy = lambda a: None if a is None else a.copy()
-            self.arrays = MeshArrays(arrays.positions.copy(), arrays.face_offsets.copy(),
-                                     arrays.corner_vertices.copy(), copy(arrays.corner_edges),
-                                     copy(arrays.edge_vertices))
+            # The cache compares later reads with these: it keeps copies, unless the
+            # reader handed the arrays over (read fresh for this stamp, held by no one).
+            copy = (lambda a: a) if arrays.handed_over else (lambda a: None if a is None else a.copy())
+            self.arrays = MeshArrays(copy(arrays.positions), copy(arrays.face_offsets), copy(arrays.corner_vertices),
+                                     copy(arrays.corner_edges), copy(arrays.edge_vertices))
             n_corners, n = len(arrays.corner_vertices), len(arrays.positions)
             self.corner_uv = filled_rows(n_corners, OUTSIDE_UV)
             self.corner_color = filled_rows(n_corners, NEUTRAL) if with_colors else None
