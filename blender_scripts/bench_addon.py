@@ -1,7 +1,8 @@
 """Times the whole stamp operator on a large mesh in background Blender.
 
     blender -b --factory-startup --python-exit-code 1 --python blender_scripts/bench_addon.py -- [N]
-    .venv/bin/python blender_scripts/bench_addon.py [N]            # bpy 4.x
+    .venv/bin/python blender_scripts/bench_addon.py [N]            # bpy 4.5
+    .venv313/bin/python blender_scripts/bench_addon.py [N]         # bpy 5.2
 
 Builds an N x N quad grid (default 1000: 1M vertices) with a gentle wave, then
 stamps a decal of 0.1 x the bounding-box diagonal at its centre, as the UI calls
