@@ -121,14 +121,16 @@ def main(argv):
     DGPC_OT_bench_floor.result = core.stamp(stamping.CACHE, bl_mesh.read_arrays(mesh), core.BasePoint(point=(0.5, 0.5, 0.0)),
                                             core.StampSettings(size=size), key=mesh.as_pointer())
     repeats, floors = [], []
-    for _ in range(5):  # interleaved, so that both see the same machine
+    for _ in range(9):  # interleaved, so that both see the same machine
         repeats.append(ms(stamp, "repeat_stamp"))
         floors.append(ms(floor, "repeat_floor"))
-    print(f"repeat_stamp_ms_median,{statistics.median(repeats):.1f}")
+    print(f"repeat_stamp_ms_median,{statistics.median(repeats):.1f}")  # of 9
     print(f"repeat_floor_ms,{statistics.median(floors):.1f}")
     print(f"repeat_above_floor_ms,{statistics.median(r - f for r, f in zip(repeats, floors)):.1f}")
     for name in ("first_stamp", "repeat_stamp", "repeat_floor"):
         print(f"  {name}_cpu_ms,{statistics.median(CPU[name]):.1f}")
+    above = [r - f for r, f in zip(CPU["repeat_stamp"], CPU["repeat_floor"])]
+    print(f"  repeat_above_floor_cpu_ms,{statistics.median(above):.1f}")
 
     # One stamp, step by step (cached native mesh).
     arrays = None
