@@ -74,15 +74,18 @@ if(DGPC_BUILD_PYTHON)
     # by hand from that interpreter's own sysconfig: headers and ABI suffix.
     execute_process(COMMAND "${_py313}" -c
       "import sys, sysconfig as s; assert sys.version_info[:2] == (3, 13); print(s.get_paths()['include'] + ';' + s.get_config_var('EXT_SUFFIX'))"
-      OUTPUT_VARIABLE _py313 OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc)
+      OUTPUT_VARIABLE _py313_config OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc)
     if(NOT _rc EQUAL 0)
       message(FATAL_ERROR "${_py313} is not a working CPython 3.13 (set DGPC_PYTHON313 to one)")
     endif()
-    list(GET _py313 0 _py313_include)
-    list(GET _py313 1 _py313_suffix)
+    list(GET _py313_config 0 _py313_include)
+    list(GET _py313_config 1 _py313_suffix)
     add_library(dgpc_python313 MODULE python/module.cpp)
     target_include_directories(dgpc_python313 SYSTEM PRIVATE "${_py313_include}")
-    target_link_libraries(dgpc_python313 PRIVATE dgpc pybind11::headers pybind11::lto)
+    target_link_libraries(dgpc_python313 PRIVATE dgpc pybind11::headers)
+    if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)  # as pybind11_add_module does
+      target_link_libraries(dgpc_python313 PRIVATE pybind11::lto)
+    endif()
     set_target_properties(dgpc_python313 PROPERTIES PREFIX "" SUFFIX "${_py313_suffix}" OUTPUT_NAME _dgpc
       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
     if(CMAKE_BUILD_TYPE MATCHES "Release|MinSizeRel")

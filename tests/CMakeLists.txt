@@ -70,26 +70,26 @@ if(DGPC_BUILD_PYTHON)
   # The legacy zip (made by scripts/build_extension.sh too) installs and works, with its own _dgpc.
   set(_legacy_check ${CMAKE_CURRENT_SOURCE_DIR}/blender/legacy_zip_check.py)
   set(_legacy_zip ${CMAKE_BINARY_DIR}/dgpc_decal.zip)
-  add_test(NAME legacy_zip_3x COMMAND ${DGPC_BLENDER} -b --factory-startup --python-exit-code 1 --python
+  add_test(NAME blender_legacy_zip_3x COMMAND ${DGPC_BLENDER} -b --factory-startup --python-exit-code 1 --python
     ${_legacy_check} -- ${_legacy_zip} ${CMAKE_BINARY_DIR}/legacy_user_3x)
-  add_test(NAME legacy_zip_bpy4x COMMAND ${DGPC_BPY_PYTHON} ${_legacy_check} ${_legacy_zip}
+  add_test(NAME blender_legacy_zip_bpy4x COMMAND ${DGPC_BPY_PYTHON} ${_legacy_check} ${_legacy_zip}
     ${CMAKE_BINARY_DIR}/legacy_user_4x)
   set(_blender_tests blender_3x blender_bpy4x)
   if(DGPC_PYTHON313_USED AND EXISTS "${DGPC_BPY5_PYTHON}")
     add_test(NAME blender_bpy5x COMMAND ${DGPC_BPY5_PYTHON} ${_run})
     add_test(NAME extension_bpy5x COMMAND ${DGPC_BPY5_PYTHON} ${_ext_check} ${_ext_zip}
       ${CMAKE_BINARY_DIR}/extension_user_5x)
-    add_test(NAME legacy_zip_bpy5x COMMAND ${DGPC_BPY5_PYTHON} ${_legacy_check} ${_legacy_zip}
+    add_test(NAME blender_legacy_zip_bpy5x COMMAND ${DGPC_BPY5_PYTHON} ${_legacy_check} ${_legacy_zip}
       ${CMAKE_BINARY_DIR}/legacy_user_5x)
     list(APPEND _blender_tests blender_bpy5x)
   else()
     # No CPython 3.13 here: the 5.x entries still run, and report themselves skipped, with the reason.
     set(_reason "skipped: no CPython 3.13 on this machine (scripts/setup.sh found none under pyenv), so no .venv313 with bpy 5.x")
-    foreach(t blender_bpy5x extension_bpy5x legacy_zip_bpy5x)
+    foreach(t blender_bpy5x extension_bpy5x blender_legacy_zip_bpy5x)
       add_test(NAME ${t} COMMAND sh -c "echo '${t}: ${_reason}'; exit 77")
       set_tests_properties(${t} PROPERTIES SKIP_RETURN_CODE 77)
     endforeach()
-    message(STATUS "dgpc: blender_bpy5x, extension_bpy5x and legacy_zip_bpy5x will report as skipped: no CPython 3.13")
+    message(STATUS "dgpc: blender_bpy5x, extension_bpy5x and blender_legacy_zip_bpy5x will report as skipped: no CPython 3.13")
   endif()
   set_tests_properties(${_blender_tests} PROPERTIES ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon"
     TIMEOUT 600)
