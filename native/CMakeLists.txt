@@ -101,7 +101,8 @@ if(DGPC_BUILD_PYTHON AND NOT SKBUILD)
   # The add-on as Blender installs it: its Python files plus the compiled core,
   # assembled in build/addon/dgpc_decal; `addon_zip` packs the installable zip.
   set(DGPC_ADDON_SOURCES __init__.py native.py core.py bl_compat.py bl_mesh.py stamping.py material.py render.py props.py ops.py ui.py
-    decal_logic.py decal_compute.py decal_material.py stack.py stack_props.py stack_ops.py place.py preview.py)
+    decal_logic.py decal_compute.py decal_material.py stack.py stack_props.py stack_ops.py place.py preview.py
+    channels.py bake.py bake_logic.py)
   set(DGPC_ADDON_DIR ${CMAKE_BINARY_DIR}/addon/dgpc_decal)
   set(_addon_outputs)
   foreach(f ${DGPC_ADDON_SOURCES})

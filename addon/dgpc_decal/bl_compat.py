@@ -111,3 +111,7 @@ def ensure_node_tree(mat):
         return False
     mat.use_nodes = True
     return True
+
+
+# Principled BSDF inputs renamed in 4.0 (channels.py, bake.py).
+PRINCIPLED_EMISSION = "Emission" if VERSION < (4, 0, 0) else "Emission Color"

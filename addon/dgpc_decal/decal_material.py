@@ -70,6 +70,9 @@ def ensure_group(decal):
     nodes["Tile"].inputs["Location"].default_value = (-float(decal.tile), 0.0, 0.0)
     nodes["Image"].image = decal.image
     update_opacity(decal)
+    from . import channels  # normal, roughness, metallic, emission (issue 12)
+
+    channels.build_group_channels(group, decal)
     return group
 
 
@@ -151,6 +154,9 @@ def restack(obj, decals) -> None:
             below = node.outputs[0]
         if below is not None:
             tree.links.new(below, output.inputs["Surface"])
+    from . import channels  # Principled materials take the channels into their inputs (issue 12)
+
+    channels.after_restack(obj, wanted)
 
 
 def remove_group(uid: str) -> None:

@@ -6,6 +6,7 @@ import bpy
 from bpy.props import BoolProperty, StringProperty
 from mathutils import Vector
 
+from .channels import ChannelOperatorProperties
 from .props import STAMP_KEYS, StampProperties
 
 
@@ -37,7 +38,7 @@ def show_material_preview(context) -> bool:
     return True
 
 
-class DGPC_OT_stamp_decal(StampProperties, bpy.types.Operator):
+class DGPC_OT_stamp_decal(ChannelOperatorProperties, StampProperties, bpy.types.Operator):
     """Stamp a decal around the 3D cursor or the selected vertex, and add it to the object's decal stack"""
 
     bl_idname = "dgpc.stamp_decal"
@@ -84,6 +85,9 @@ class DGPC_OT_stamp_decal(StampProperties, bpy.types.Operator):
             settings = dict(size=self.size, rotation=self.rotation, up=up_local, margin=self.margin, eps=self.eps,
                             write_colors=self.write_colors, opacity=self.opacity, aspect=aspect, image=image,
                             uv_layer=self.uv_layer, name=self.name)
+            from . import channels
+
+            settings.update(channels.operator_settings(self))
             decal, report = stack.stamp(obj, settings, where, make_active=self.make_active)
         except (ValueError, ImportError) as error:
             self.report({"ERROR"}, str(error))
@@ -91,7 +95,9 @@ class DGPC_OT_stamp_decal(StampProperties, bpy.types.Operator):
         except Exception as error:  # noqa: BLE001 - a report, not a traceback, for anything else
             self.report({"ERROR"}, f"dgpc: unexpected error: {type(error).__name__}: {error}")
             return {"CANCELLED"}
-        for warning in warnings + report.warnings:
+        from . import channels
+
+        for warning in warnings + report.warnings + channels.material_warnings(obj):
             self.report({"WARNING"}, warning)
         message = report.message(decal)
         if image is not None and self.show_result and show_material_preview(context):

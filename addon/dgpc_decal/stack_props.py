@@ -51,7 +51,10 @@ def _name_changed(self, context):
         self.decal_object.name = f"{self.name} (decal)"
 
 
-class DGPC_Decal(bpy.types.PropertyGroup):
+from .channels import ChannelProperties  # noqa: E402 - the channel fields (issue 12)
+
+
+class DGPC_Decal(ChannelProperties, bpy.types.PropertyGroup):
     name: StringProperty(name="Name", default="Decal", update=_name_changed)
     uid: StringProperty(name="Id", description="Stable id: names the decal's node group and attributes",
                         options={"HIDDEN"})

@@ -1,0 +1,445 @@
+"""Bake the object's visible decal stack into new images on a target UV map (Cycles,
+CPU), and give the object a copy of its material that reads them (glTF-ready).
+
+Per channel the object's materials are copied, each copy's shaders routed to an
+Emission shader of that channel's value (Cycles has no metallic pass, and an
+emission bake is lighting-free and exact), and Cycles bakes EMIT into the channel's
+image through the target UV map. The normal channel is Cycles' NORMAL bake in the
+tangent space of the target UV map. The copies are removed afterwards; the user's
+materials and image files are never changed (the originals get a fake user, so
+they are kept in the file).
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+import bpy
+import numpy as np
+
+from . import bake_logic, bl_compat, decal_logic
+
+SAMPLES = 4  # per texel: enough to anti-alias the decal's edge (emission has no noise)
+SHADER_SKIP = {"ShaderNodeMixShader", "ShaderNodeAddShader", "ShaderNodeGroup", "NodeReroute",
+               "ShaderNodeOutputMaterial", "NodeGroupInput", "NodeGroupOutput"}
+
+
+# === Checks
+
+
+def target_uv_name(obj, uv_map: str) -> str:
+    mesh = obj.data
+    if uv_map:
+        if mesh.uv_layers.get(uv_map) is None:
+            names = ", ".join(f"'{l.name}'" for l in mesh.uv_layers) or "none"
+            raise ValueError(f"'{obj.name}' has no UV map '{uv_map}' (it has {names})")
+        name = uv_map
+    else:
+        render = [l for l in mesh.uv_layers if l.active_render]
+        if not render:
+            raise ValueError(f"'{obj.name}' has no UV map to bake into: unwrap it first (the bake needs the "
+                             "asset's own UVs)")
+        name = render[0].name
+    decal_layers = {d.uv_layer for d in obj.dgpc.decals if d.kind == "LAYER"}
+    if name in decal_layers or decal_logic.is_addon_layer(name):
+        raise ValueError(f"UV map '{name}' holds decals: choose the asset's own UV map to bake into "
+                         "(set it as the render UV map, or name it in UV Map)")
+    return name
+
+
+def decal_faces(obj) -> np.ndarray:
+    """Faces under a visible layer decal (any corner on its UVs)."""
+    from . import stack
+
+    mesh = obj.data
+    offsets = np.empty(len(mesh.polygons) + 1, dtype=np.int64)
+    starts = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_start", starts)
+    offsets[:-1], offsets[-1] = starts, len(mesh.loops)
+    under = np.zeros(len(mesh.polygons), dtype=bool)
+    for d in obj.dgpc.decals:
+        if d.kind != "LAYER" or d.hide or d.opacity <= 0 or mesh.uv_layers.get(d.uv_layer) is None:
+            continue
+        uv = stack.read_uv(mesh, d.uv_layer)
+        if d.user_layer:
+            under |= stack.occupied_faces(uv, offsets)
+        else:
+            under |= stack._decal_faces_on_layer(uv, offsets, d)
+    return under, offsets
+
+
+def check_uv(obj, uv_name: str, size: int) -> bake_logic.UVCheck:
+    from . import stack
+
+    under, offsets = decal_faces(obj)
+    uv = stack.read_uv(obj.data, uv_name)
+    check = bake_logic.check_target_uv(uv, offsets, under, size, uv_name)
+    return check
+
+
+# === Emission routing
+
+
+def _value_source(node, channel):
+    """(socket or None, default value) of the channel on a shader node."""
+    inputs = node.inputs
+    name = {"COLOR": "Base Color", "ROUGHNESS": "Roughness", "METALLIC": "Metallic",
+            "EMISSION": bl_compat.PRINCIPLED_EMISSION}[channel]
+    if node.bl_idname != "ShaderNodeBsdfPrincipled":
+        if channel == "COLOR":
+            name = "Color"
+        elif channel == "EMISSION" and node.bl_idname == "ShaderNodeEmission":
+            name = "Color"
+    socket = inputs.get(name)
+    if socket is None:
+        return None, (0.5 if channel == "ROUGHNESS" else 0.0)
+    return socket, socket.default_value
+
+
+def _route_tree(tree, channel, made):
+    """Replace every BSDF-like node of `tree` (a copy) by an Emission of its channel value;
+    groups are copied (into `made`) and routed too."""
+    nodes, links = tree.nodes, tree.links
+    for node in list(nodes):
+        if node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None:
+            copy = node.node_tree.copy()
+            made.append(copy)
+            _route_tree(copy, channel, made)
+            node.node_tree = copy
+            continue
+        if node.bl_idname in SHADER_SKIP or not any(o.type == "SHADER" for o in node.outputs):
+            continue
+        emit = nodes.new("ShaderNodeEmission")
+        emit.location = node.location
+        socket, value = _value_source(node, channel)
+        strength = 1.0
+        if channel == "EMISSION" and node.bl_idname in ("ShaderNodeBsdfPrincipled", "ShaderNodeEmission"):
+            s = node.inputs.get("Emission Strength") or node.inputs.get("Strength")
+            strength = s.default_value if s is not None and not s.is_linked else 1.0
+        elif channel == "EMISSION" or socket is None and channel != "ROUGHNESS":
+            socket, value = None, 0.0
+        if socket is not None and socket.is_linked:
+            links.new(socket.links[0].from_socket, emit.inputs["Color"])
+        else:
+            v = value if hasattr(value, "__len__") else (value, value, value, 1.0)
+            emit.inputs["Color"].default_value = tuple(v)[:3] + (1.0,)
+        emit.inputs["Strength"].default_value = strength
+        out = next(o for o in node.outputs if o.type == "SHADER")
+        for link in list(out.links):
+            links.new(emit.outputs[0], link.to_socket)
+        nodes.remove(node)
+    for node in nodes:  # a displacement would move the surface the bake samples
+        if node.bl_idname == "ShaderNodeOutputMaterial":
+            for link in list(node.inputs["Displacement"].links):
+                links.remove(link)
+
+
+def _bake_materials(obj, channel, image, made):
+    """Copies of the object's materials for the channel's bake, each with the target
+    image node active. Returns the copies in slot order."""
+    copies = []
+    for slot in obj.material_slots:
+        source = slot.material
+        mat = source.copy() if source is not None else bpy.data.materials.new("DGPC bake")
+        made.append(mat)
+        bl_compat.ensure_node_tree(mat)
+        tree = mat.node_tree
+        if channel != "NORMAL":
+            _route_tree(tree, channel, made)
+        tex = tree.nodes.new("ShaderNodeTexImage")
+        tex.image = image
+        for n in tree.nodes:
+            n.select = False
+        tex.select = True
+        tree.nodes.active = tex
+        copies.append(mat)
+    return copies
+
+
+# === The bake
+
+
+def _new_image(name, size, channel):
+    image = bpy.data.images.new(name, size, size, alpha=False, float_buffer=False)
+    if channel in bake_logic.DATA_CHANNELS:
+        image.colorspace_settings.name = "Non-Color"
+    return image
+
+
+def _check_baked(image, channel):
+    """Refuse an image the bake left as cleared: Debian's Blender 3.4.1 runs Cycles' bake
+    to the end and writes nothing (every pass, even a plain emission plane)."""
+    if channel not in ("COLOR", "NORMAL"):
+        return
+    px = np.empty(len(image.pixels), dtype=np.float32)
+    image.pixels.foreach_get(px)
+    rgb = px.reshape(-1, 4)[:, :3]
+    cleared = 0.0 if channel == "COLOR" else rgb[0, 0]
+    if np.all(rgb == cleared) and (channel == "COLOR" or abs(cleared - 0.5) < 0.01):
+        raise ValueError(f"Cycles baked nothing into the {channel.lower()} image (Blender "
+                         f"{bpy.app.version_string.split()[0]}; Debian's 3.4.1 is known to): bake in Blender 4.x "
+                         "or 5.x, or check that the object has faces inside [0, 1] on the UV map")
+
+
+def _folder(folder: str) -> str:
+    if folder.startswith("//") and not bpy.data.filepath:
+        raise ValueError(f"folder '{folder}' is relative to the .blend file, which is not saved yet: save it "
+                         "first, or give an absolute folder")
+    path = bpy.path.abspath(folder) if folder else os.path.dirname(bpy.data.filepath)
+    if not path:
+        raise ValueError("no folder for the baked images: save the .blend file, or give a folder")
+    os.makedirs(path, exist_ok=True)
+    return path
+
+
+def baked_material(obj, originals, uv_name, images):
+    """A copy of the object's (first) material, rewired to the baked images through the
+    target UV map: Principled BSDF inputs as the glTF exporter reads them (roughness from
+    G and metallic from B of their images, so it packs them into one texture)."""
+    first = next((m for m in originals if m is not None), None)
+    mat = first.copy() if first is not None else bpy.data.materials.new(f"{obj.name} Baked")
+    mat.name = f"{first.name if first else obj.name} Baked"
+    bl_compat.ensure_node_tree(mat)
+    tree = mat.node_tree
+    for node in list(tree.nodes):
+        tree.nodes.remove(node)
+    out = tree.nodes.new("ShaderNodeOutputMaterial")
+    out.location = (400, 0)
+    bsdf = tree.nodes.new("ShaderNodeBsdfPrincipled")
+    bsdf.location = (100, 0)
+    tree.links.new(bsdf.outputs[0], out.inputs["Surface"])
+    uv = tree.nodes.new("ShaderNodeUVMap")
+    uv.uv_map = uv_name
+    uv.location = (-900, 0)
+    y = 300
+    for channel in bake_logic.CHANNELS:
+        image = images.get(channel)
+        if image is None:
+            continue
+        tex = tree.nodes.new("ShaderNodeTexImage")
+        tex.name = tex.label = f"Baked {bake_logic.SUFFIX[channel]}"
+        tex.image = image
+        tex.location = (-600, y)
+        y -= 300
+        tree.links.new(uv.outputs["UV"], tex.inputs["Vector"])
+        if channel == "COLOR":
+            tree.links.new(tex.outputs["Color"], bsdf.inputs["Base Color"])
+        elif channel in ("ROUGHNESS", "METALLIC"):
+            sep = tree.nodes.new("ShaderNodeSeparateColor")
+            sep.location = (-250, y + 300)
+            tree.links.new(tex.outputs["Color"], sep.inputs[0])
+            tree.links.new(sep.outputs["Green" if channel == "ROUGHNESS" else "Blue"],
+                           bsdf.inputs["Roughness" if channel == "ROUGHNESS" else "Metallic"])
+        elif channel == "NORMAL":
+            nm = tree.nodes.new("ShaderNodeNormalMap")
+            nm.space = "TANGENT"
+            nm.uv_map = uv_name
+            nm.location = (-250, y + 300)
+            tree.links.new(tex.outputs["Color"], nm.inputs["Color"])
+            tree.links.new(nm.outputs["Normal"], bsdf.inputs["Normal"])
+        elif channel == "EMISSION":
+            tree.links.new(tex.outputs["Color"], bsdf.inputs[bl_compat.PRINCIPLED_EMISSION])
+            bsdf.inputs["Emission Strength"].default_value = 1.0
+    return mat
+
+
+def _remove_decal_layers(obj):
+    """After the bake: the layer decals' UVs, attributes, node groups and records go
+    (mesh-decal objects stay, they were not baked)."""
+    from . import decal_material, stack
+
+    decals = obj.dgpc.decals
+    with stack.object_mode(obj):
+        for k in range(len(decals) - 1, -1, -1):
+            d = decals[k]
+            if d.kind != "LAYER":
+                continue
+            stack.unplace(obj, d)
+            uid = d.uid
+            decals.remove(k)
+            decal_material.remove_group(uid)
+        for name in stack.addon_layers(obj.data):
+            obj.data.uv_layers.remove(obj.data.uv_layers[name])
+        obj.data.update()
+    obj.dgpc.active_index = max(0, min(obj.dgpc.active_index, len(decals) - 1))
+
+
+def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=bake_logic.CHANNELS,
+                keep_decal_layers=True, samples=SAMPLES, progress=None, log=None) -> dict:
+    """Bake and rewire; returns {'material', 'images': {channel: path}, 'warnings', 'seconds'}.
+    progress(k, n) after each channel; log(line) one line per channel."""
+    if obj is None or obj.type != "MESH":
+        raise ValueError("no active mesh object")
+    if int(size) < 1 or int(size) > 16384:
+        raise ValueError(f"size must be 1 to 16384 texels, got {size}")
+    if int(margin) < 0:
+        raise ValueError(f"margin must be >= 0 texels, got {margin}")
+    channels = bake_logic.parse_channels(channels)
+    if obj.mode != "OBJECT":
+        bpy.context.view_layer.objects.active = obj
+        bpy.ops.object.mode_set(mode="OBJECT")
+    uv_name = target_uv_name(obj, uv_map)
+    check = check_uv(obj, uv_name, size)
+    if not check.ok:
+        raise ValueError("; ".join(check.errors))
+    warnings = list(check.warnings)
+    skipped = [d.name for d in obj.dgpc.decals if d.kind == "OBJECT" and not d.hide]
+    if skipped:
+        warnings.append(f"mesh-decal objects are not baked ({', '.join(skipped)}): they stay separate objects")
+    path = _folder(folder)
+    if not obj.material_slots:
+        obj.data.materials.append(bpy.data.materials.new(f"{obj.name} Base"))
+    originals = [slot.material for slot in obj.material_slots]
+    scene = bpy.context.scene
+    render = scene.render
+    saved = dict(engine=render.engine, device=scene.cycles.device if hasattr(scene, "cycles") else None)
+    mesh = obj.data
+    saved_uv = (mesh.uv_layers.active.name if mesh.uv_layers.active else None,
+                next((l.name for l in mesh.uv_layers if l.active_render), None))
+    selected = [o for o in bpy.context.view_layer.objects if o.select_get()]
+    active = bpy.context.view_layer.objects.active
+    previous = obj.get("dgpc_baked_files", [])
+    ours = [bpy.path.abspath(p) for p in previous] if previous else []
+    images, files, made = {}, {}, []
+    start = time.perf_counter()
+    try:
+        render.engine = "CYCLES"
+        scene.cycles.device = "CPU"
+        saved["samples"] = scene.cycles.samples
+        scene.cycles.samples = max(1, int(samples))
+        for o in selected:
+            o.select_set(False)
+        obj.select_set(True)
+        bpy.context.view_layer.objects.active = obj
+        target = mesh.uv_layers[uv_name]
+        # Cycles bakes through the active UV map (its uv_layer option is not honoured by every
+        # version) with tangents from the render one: both are the target for the bake.
+        mesh.uv_layers.active_index = mesh.uv_layers.find(uv_name)
+        target.active_render = True
+        for k, channel in enumerate(channels):
+            t0 = time.perf_counter()
+            image = _new_image(bake_logic.image_name(obj.name, channel), int(size), channel)
+            images[channel] = image
+            copies = _bake_materials(obj, channel, image, made)
+            for slot, mat in zip(obj.material_slots, copies):
+                slot.material = mat
+            kwargs = dict(type="NORMAL", normal_space="TANGENT") if channel == "NORMAL" else dict(type="EMIT")
+            result = bpy.ops.object.bake(margin=int(margin), use_clear=True, target="IMAGE_TEXTURES",
+                                         uv_layer=uv_name, **kwargs)
+            if result != {"FINISHED"}:
+                raise ValueError(f"Cycles could not bake the {channel.lower()} channel")
+            for slot, mat in zip(obj.material_slots, originals):
+                slot.material = mat
+            _check_baked(image, channel)
+            file = bake_logic.file_path(path, obj.name, channel, os.path.exists, ours)
+            image.filepath_raw = file
+            image.file_format = "PNG"
+            image.save()
+            if bpy.data.filepath:
+                try:
+                    image.filepath = bpy.path.relpath(file)
+                except ValueError:  # another drive
+                    image.filepath = file
+            files[channel] = file
+            if log is not None:
+                log(f"dgpc bake: {channel.lower()} {size}x{size} in {time.perf_counter() - t0:.2f} s -> {file}")
+            if progress is not None:
+                progress(k + 1, len(channels))
+    except Exception:
+        for image in images.values():
+            bpy.data.images.remove(image)
+        raise
+    finally:
+        for slot, mat in zip(obj.material_slots, originals):
+            slot.material = mat
+        for block in made:
+            if isinstance(block, bpy.types.Material):
+                bpy.data.materials.remove(block)
+            else:
+                bpy.data.node_groups.remove(block)
+        render.engine = saved["engine"]
+        if saved["device"] is not None:
+            scene.cycles.device = saved["device"]
+        if "samples" in saved:
+            scene.cycles.samples = saved["samples"]
+        if saved_uv[0]:
+            mesh.uv_layers.active_index = mesh.uv_layers.find(saved_uv[0])
+        if saved_uv[1]:
+            mesh.uv_layers[saved_uv[1]].active_render = True
+        obj.select_set(False)
+        for o in selected:
+            o.select_set(True)
+        bpy.context.view_layer.objects.active = active
+    mat = baked_material(obj, originals, uv_name, images)
+    for m in originals:
+        if m is not None:
+            m.use_fake_user = True  # kept in the file, to go back to the live stack
+    for slot in obj.material_slots:
+        slot.material = mat
+    obj["dgpc_baked_files"] = list(files.values())
+    if not keep_decal_layers:
+        _remove_decal_layers(obj)
+    return {"material": mat, "images": files, "warnings": warnings, "uv_map": uv_name,
+            "seconds": time.perf_counter() - start}
+
+
+class DGPC_OT_bake_decals(bpy.types.Operator):
+    """Bake the visible decal stack into new images on the object's own UV map, and give it a
+    copy of its material that reads them (for glTF and game engines)"""
+
+    bl_idname = "dgpc.bake_decals"
+    bl_label = "Bake Decals"
+    bl_options = {"REGISTER", "UNDO"}
+
+    uv_map: bpy.props.StringProperty(name="UV Map", default="",
+                                     description="UV map to bake into (empty: the object's active render UV map)")
+    size: bpy.props.IntProperty(name="Size", default=1024, min=1, max=16384, description="Image width and height")
+    margin: bpy.props.IntProperty(name="Margin", default=8, min=0, max=64,
+                                  description="Texels the bake extends past the UV islands")
+    folder: bpy.props.StringProperty(name="Folder", default="//baked", subtype="DIR_PATH",
+                                     description="Where the baked PNGs go ('//': next to the .blend)")
+    channels: bpy.props.EnumProperty(
+        name="Channels", options={"ENUM_FLAG"},
+        items=[(c, c.title(), f"Bake the {c.lower()} channel") for c in bake_logic.CHANNELS],
+        default=set(bake_logic.CHANNELS))
+    keep_decal_layers: bpy.props.BoolProperty(name="Keep Decal Layers", default=True,
+                                              description="Keep the decals' UV layers and stack records")
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type == "MESH"
+
+    def execute(self, context):
+        obj = context.active_object
+        wm = context.window_manager
+        background = bpy.app.background
+
+        def progress(k, total):
+            if not background:
+                wm.progress_update(k)
+
+        def log(line):
+            if background:
+                print(line, flush=True)
+
+        if not background:
+            wm.progress_begin(0, len(self.channels) or 1)
+        try:
+            result = bake_decals(obj, self.uv_map, self.size, self.margin, self.folder, self.channels,
+                                 self.keep_decal_layers, progress=progress, log=log)
+        except (ValueError, RuntimeError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        finally:
+            if not background:
+                wm.progress_end()
+        for warning in result["warnings"]:
+            self.report({"WARNING"}, warning)
+        self.report({"INFO"}, f"baked {len(result['images'])} channels on '{result['uv_map']}' in "
+                              f"{result['seconds']:.1f} s into material '{result['material'].name}'")
+        return {"FINISHED"}
+
+
+CLASSES = (DGPC_OT_bake_decals,)

@@ -1,0 +1,271 @@
+"""Decal channels (normal, roughness, metallic, emission) and the bake of the decal
+stack into the asset's own UV map, in background Blender (3.4, 4.5, 5.2)."""
+
+import os
+
+import bpy  # first: the bpy module puts addon_utils on sys.path
+import numpy as np
+import pytest
+
+from conftest import grid_object
+
+
+def stamp(**kwargs):
+    kwargs.setdefault("uv_layer", "")
+    kwargs.setdefault("base", "CURSOR")
+    kwargs.setdefault("show_result", False)
+    return bpy.ops.dgpc.stamp_decal("EXEC_DEFAULT", **kwargs)
+
+
+def solid_image(name, rgba, width=8, height=8, data=False):
+    image = bpy.data.images.new(name, width, height, alpha=True)
+    if data:  # before the pixels: a generated image reloads when its colour space changes
+        image.colorspace_settings.name = "Non-Color"
+    image.pixels.foreach_set(np.tile(np.asarray(rgba, dtype=np.float32), width * height))
+    return image
+
+
+def planar_uv(obj, name="UVMap", scale=0.5, offset=(0.0, 0.0)):
+    """The asset's own UV map: u = x * scale, v = y * scale (+ offset); the render UV map."""
+    mesh = obj.data
+    layer = mesh.uv_layers.new(name=name)
+    for loop in mesh.loops:
+        co = mesh.vertices[loop.vertex_index].co
+        layer.data[loop.index].uv = (co.x * scale + offset[0], co.y * scale + offset[1])
+    layer.active_render = True
+    mesh.uv_layers.active = layer
+    return layer
+
+
+def base_material(obj, colour=(0.0, 1.0, 0.0, 1.0), roughness=0.8, metallic=0.0):
+    mat = bpy.data.materials.new("Asset")
+    from dgpc_decal import bl_compat
+
+    bl_compat.ensure_node_tree(mat)
+    bsdf = next(n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")
+    bsdf.inputs["Base Color"].default_value = colour
+    bsdf.inputs["Roughness"].default_value = roughness
+    bsdf.inputs["Metallic"].default_value = metallic
+    obj.data.materials.append(mat)
+    return mat
+
+
+def texel(image, u, v):
+    w, h = image.size
+    px = np.empty(w * h * 4, dtype=np.float32)
+    image.pixels.foreach_get(px)
+    px = px.reshape(h, w, 4)
+    return px[min(int(v * h), h - 1), min(int(u * w), w - 1)]
+
+
+def principled(mat):
+    return next(n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")
+
+
+# A 2 x 2 plane; the decal is 1 x 1 around (1, 1): [0.5, 1.5]^2, on the asset's UVs [0.25, 0.75]^2.
+CENTRE_UV, AWAY_UV = (0.5, 0.5), (0.08, 0.08)
+TILTED = (0.3, 0.0, 0.954)  # a tangent-space normal tilted towards +u
+
+
+def channel_decal(scene, **channels):
+    obj = grid_object(n=8, h=0.25, name="Asset")
+    planar_uv(obj)
+    mat = base_material(obj)
+    solid_image("Red", (1, 0, 0, 1))
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=1.0, image="Red", **channels) == {"FINISHED"}
+    return obj, mat
+
+
+def encoded(n):
+    return tuple(0.5 * c + 0.5 for c in n) + (1.0,)
+
+
+# === Channels
+
+
+def test_channels_mix_into_the_principled_inputs_inside_the_decal_group(scene):
+    solid_image("Flat", encoded((0, 0, 1)), data=True)
+    obj, mat = channel_decal(scene, normal_image="Flat", use_roughness=True, roughness=0.2, use_metallic=True,
+                             metallic=1.0, use_emission=True, emission_color=(0, 0, 1), emission_strength=2.0)
+    decal = obj.dgpc.decals[0]
+    assert decal.normal_image.name == "Flat" and decal.roughness == pytest.approx(0.2) and decal.use_metallic
+    from dgpc_decal import bl_compat, channels
+
+    assert channels.active_channels(decal) == ["COLOR", "NORMAL", "ROUGHNESS", "METALLIC", "EMISSION"]
+    group_node = mat.node_tree.nodes["DGPC Decal " + decal.uid]
+    bsdf = principled(mat)
+    for name in ("Base Color", "Roughness", "Metallic", "Normal"):
+        assert bsdf.inputs[name].links[0].from_node == group_node, name
+    assert bsdf.inputs[bl_compat.PRINCIPLED_EMISSION].links[0].from_node == group_node
+    output = next(n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    assert output.inputs["Surface"].links[0].from_node == bsdf  # the BSDF feeds the surface itself
+    # The decal's normal map node reads the decal's own UVs.
+    nm = group_node.node_tree.nodes["DGPC Ch Normal Map"]
+    assert nm.uv_map == decal.uv_layer and nm.space == "TANGENT"
+    assert channels.material_warnings(obj) == []
+
+
+def test_other_materials_take_the_decal_as_a_shader_and_the_report_names_the_channels(scene):
+    obj = grid_object(n=4, h=0.5, name="Diffuse")
+    mat = bpy.data.materials.new("Plain Diffuse")
+    from dgpc_decal import bl_compat, channels
+
+    bl_compat.ensure_node_tree(mat)
+    tree = mat.node_tree
+    for node in list(tree.nodes):
+        if node.bl_idname == "ShaderNodeBsdfPrincipled":
+            tree.nodes.remove(node)
+    diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")
+    output = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    tree.links.new(diffuse.outputs[0], output.inputs["Surface"])
+    obj.data.materials.append(mat)
+    solid_image("Red", (1, 0, 0, 1))
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=1.0, image="Red", use_roughness=True, roughness=0.1) == {"FINISHED"}
+    mix = output.inputs["Surface"].links[0].from_node
+    assert mix.name.startswith("DGPC Decal ")  # the Mix Shader chain, as for colour
+    warnings = channels.material_warnings(obj)
+    assert len(warnings) == 1 and "'Plain Diffuse'" in warnings[0] and "roughness" in warnings[0]
+    # Colour only: nothing to report.
+    obj.dgpc.decals[0].use_roughness = False
+    assert channels.material_warnings(obj) == []
+
+
+def test_removing_the_last_decal_gives_the_bsdf_its_own_links_back(scene):
+    obj = grid_object(n=4, h=0.5, name="Linked")
+    mat = base_material(obj)
+    value = mat.node_tree.nodes.new("ShaderNodeValue")
+    value.outputs[0].default_value = 0.7
+    bsdf = principled(mat)
+    mat.node_tree.links.new(value.outputs[0], bsdf.inputs["Roughness"])
+    solid_image("Red", (1, 0, 0, 1))
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=1.0, image="Red", use_roughness=True, roughness=0.1) == {"FINISHED"}
+    assert stamp(size=0.5, image="Red") == {"FINISHED"}
+    assert bsdf.inputs["Roughness"].links[0].from_node.name.startswith("DGPC Decal ")
+    assert bpy.ops.dgpc.remove_decal(index=0) == {"FINISHED"}
+    # Colour decals only: the Mix Shader chain of issue 10, the BSDF's own inputs back.
+    assert bsdf.inputs["Roughness"].links[0].from_node == value
+    output = next(n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    assert output.inputs["Surface"].links[0].from_node.name.startswith("DGPC Decal ")
+    assert bpy.ops.dgpc.remove_decal(index=0) == {"FINISHED"}
+    assert bsdf.inputs["Roughness"].links[0].from_node == value
+    assert not bsdf.inputs["Base Color"].is_linked and not bsdf.inputs["Normal"].is_linked
+    assert not any(n.name.startswith("DGPC") for n in mat.node_tree.nodes)
+
+
+# === Bake
+
+# Debian's Blender 3.4.1 runs Cycles' bake and writes nothing (a plain emission plane bakes
+# black): the bake refuses there (test_bake_on_a_blender_that_bakes_nothing_is_refused).
+BAKES = bpy.app.version >= (4, 0, 0)
+needs_bake = pytest.mark.skipif(not BAKES, reason="Debian's Blender 3.4.1 Cycles bakes nothing")
+
+
+def bake(tmp_path, **kwargs):
+    kwargs.setdefault("size", 32)
+    kwargs.setdefault("margin", 2)
+    kwargs.setdefault("folder", str(tmp_path))
+    return bpy.ops.dgpc.bake_decals("EXEC_DEFAULT", **kwargs)
+
+
+@needs_bake
+def test_bake_puts_each_channel_on_the_assets_uvs(scene, tmp_path):
+    solid_image("Tilted", encoded(TILTED), data=True)
+    obj, mat = channel_decal(scene, normal_image="Tilted", use_roughness=True, roughness=0.2, use_metallic=True,
+                             metallic=1.0, use_emission=True, emission_color=(0, 0, 1))
+    assert bake(tmp_path) == {"FINISHED"}
+    baked = obj.material_slots[0].material
+    assert baked != mat and baked.name == "Asset Baked" and mat.use_fake_user  # the original is kept
+    nodes = baked.node_tree.nodes
+    images = {c: nodes[f"Baked {c}"].image for c in ("color", "normal", "roughness", "metallic", "emission")}
+    for c, image in images.items():
+        assert os.path.isfile(bpy.path.abspath(image.filepath)), c
+        assert os.path.basename(image.filepath) == f"Asset_{c}.png"
+    # Under the decal's centre: the decal's channels; away from it: the asset's.
+    np.testing.assert_allclose(texel(images["color"], *CENTRE_UV)[:3], (1, 0, 0), atol=2 / 255)
+    np.testing.assert_allclose(texel(images["color"], *AWAY_UV)[:3], (0, 1, 0), atol=2 / 255)
+    assert texel(images["roughness"], *CENTRE_UV)[0] == pytest.approx(0.2, abs=2 / 255)
+    assert texel(images["roughness"], *AWAY_UV)[0] == pytest.approx(0.8, abs=2 / 255)
+    assert texel(images["metallic"], *CENTRE_UV)[0] == pytest.approx(1.0, abs=2 / 255)
+    assert texel(images["metallic"], *AWAY_UV)[0] == pytest.approx(0.0, abs=2 / 255)
+    np.testing.assert_allclose(texel(images["emission"], *CENTRE_UV)[:3], (0, 0, 1), atol=2 / 255)
+    np.testing.assert_allclose(texel(images["emission"], *AWAY_UV)[:3], (0, 0, 0), atol=2 / 255)
+    # The decal's frame and the asset's UVs are aligned (u along x): the tangent-space normal is the decal's.
+    np.testing.assert_allclose(texel(images["normal"], *CENTRE_UV)[:3], encoded(TILTED)[:3], atol=4 / 255)
+    np.testing.assert_allclose(texel(images["normal"], *AWAY_UV)[:3], (0.5, 0.5, 1.0), atol=4 / 255)
+    # glTF wiring: roughness from G, metallic from B of their images, through the asset's UV map.
+    bsdf = principled(baked)
+    assert bsdf.inputs["Roughness"].links[0].from_socket.name == "Green"
+    assert bsdf.inputs["Metallic"].links[0].from_socket.name == "Blue"
+    uv_nodes = [n for n in nodes if n.bl_idname == "ShaderNodeUVMap"]
+    assert [n.uv_map for n in uv_nodes] == ["UVMap"]
+    # Decal layers kept (the default), the render UV map is still the user's.
+    assert "DGPC Decals 1" in obj.data.uv_layers and len(obj.dgpc.decals) == 1
+    assert obj.data.uv_layers["UVMap"].active_render
+
+
+@needs_bake
+def test_bake_never_overwrites_the_users_files_and_can_drop_the_decal_layers(scene, tmp_path):
+    obj, mat = channel_decal(scene)
+    mine = tmp_path / "Asset_color.png"
+    mine.write_bytes(b"not mine to touch")
+    assert bake(tmp_path, channels={"COLOR"}, keep_decal_layers=False) == {"FINISHED"}
+    assert mine.read_bytes() == b"not mine to touch"
+    image = obj.material_slots[0].material.node_tree.nodes["Baked color"].image
+    assert os.path.basename(image.filepath) == "Asset_color_2.png"
+    assert not any(l.name.startswith("DGPC") for l in obj.data.uv_layers) and len(obj.dgpc.decals) == 0
+    assert [l.name for l in obj.data.uv_layers] == ["UVMap"]
+    # A second bake replaces its own earlier file, not the user's.
+    assert bake(tmp_path, channels={"COLOR"}) == {"FINISHED"}
+    assert mine.read_bytes() == b"not mine to touch"
+    assert sorted(os.listdir(tmp_path)) == ["Asset_color.png", "Asset_color_2.png"]
+
+
+def test_bake_refuses_a_uv_map_that_stacks_faces_under_a_decal(scene, tmp_path):
+    from dgpc_decal import bake as bake_module
+
+    obj, mat = channel_decal(scene)
+    layer = obj.data.uv_layers.new(name="Stacked")  # every face on the whole of [0, 1]^2
+    corners = [(0, 0), (1, 0), (1, 1), (0, 1)]
+    for poly in obj.data.polygons:
+        for k, li in enumerate(poly.loop_indices):
+            layer.data[li].uv = corners[k]
+    with pytest.raises(ValueError, match="maps faces under a decal onto texels of other faces"):
+        bake_module.bake_decals(obj, uv_map="Stacked", size=16, folder=str(tmp_path), channels={"COLOR"})
+    with pytest.raises(RuntimeError, match="maps faces under a decal"):  # the operator's error report
+        bake(tmp_path, uv_map="Stacked", size=16)
+    assert obj.material_slots[0].material == mat and os.listdir(tmp_path) == []
+    # Past [0, 1] under the decal: refused, naming faces.
+    with pytest.raises(ValueError, match=r"leaves \[0, 1\] under a decal on faces \d+"):
+        obj.data.uv_layers.remove(obj.data.uv_layers["Stacked"])
+        planar_uv(obj, "Big", scale=1.0)
+        bake_module.bake_decals(obj, uv_map="Big", size=16, folder=str(tmp_path), channels={"COLOR"})
+    # A decal layer is not a target.
+    with pytest.raises(ValueError, match="holds decals"):
+        bake_module.bake_decals(obj, uv_map="DGPC Decals 1", size=16, folder=str(tmp_path))
+
+
+@needs_bake
+def test_bake_warns_about_stacked_faces_away_from_the_decals(scene, tmp_path):
+    from dgpc_decal import bake as bake_module
+
+    obj, mat = channel_decal(scene)
+    layer = obj.data.uv_layers["UVMap"]
+    # Stack the faces of the last column (x > 1.75, y < 0.75), far from the decal, on those of the first.
+    for poly in obj.data.polygons:
+        if poly.center.x > 1.75 and poly.center.y < 0.75:
+            for li in poly.loop_indices:
+                co = obj.data.vertices[obj.data.loops[li].vertex_index].co
+                layer.data[li].uv = ((co.x - 1.75) * 0.5, co.y * 0.5)
+    result = bake_module.bake_decals(obj, uv_map="UVMap", size=16, folder=str(tmp_path), channels={"COLOR"})
+    assert any("6 faces away from the decals" in w for w in result["warnings"]), result["warnings"]
+
+
+@pytest.mark.skipif(BAKES, reason="this Blender bakes")
+def test_bake_on_a_blender_that_bakes_nothing_is_refused(scene, tmp_path):
+    obj, mat = channel_decal(scene)
+    with pytest.raises(RuntimeError, match="Cycles baked nothing"):
+        bake(tmp_path, channels={"COLOR"})
+    assert obj.material_slots[0].material == mat and os.listdir(tmp_path) == []

@@ -1,0 +1,105 @@
+"""The bake's pure rules (bake_logic): target UV maps under decals, file names."""
+
+import os
+
+import numpy as np
+import pytest
+
+from dgpc_decal import bake_logic as logic
+
+
+def quads_uv(n, scale=1.0, offset=(0.0, 0.0)):
+    """An n x n grid of quads, each face's UVs its square of [0, 1]^2 (times scale, plus offset)."""
+    uv, offsets = [], [0]
+    for j in range(n):
+        for i in range(n):
+            for di, dj in ((0, 0), (1, 0), (1, 1), (0, 1)):
+                uv.append(((i + di) / n * scale + offset[0], (j + dj) / n * scale + offset[1]))
+            offsets.append(offsets[-1] + 4)
+    return np.array(uv), np.array(offsets)
+
+
+def test_a_clean_layout_passes():
+    uv, offsets = quads_uv(4)
+    check = logic.check_target_uv(uv, offsets, [5, 6], 64)
+    assert check.ok and not check.warnings and check.overlapping_other_faces == 0
+
+
+def test_texel_claims_cover_the_square_once():
+    uv, offsets = quads_uv(4)
+    texels, faces = logic.texel_claims(uv, offsets, 32)
+    # No texel centre is claimed twice; every one is claimed except those on the fan
+    # diagonals (x == y inside each quad: 8 per quad), which lie on an edge.
+    assert len(np.unique(texels)) == len(texels) == 32 * 32 - 16 * 8
+    # Face of texel (x, y) is the quad (x // 8, y // 8).
+    x, y = texels % 32, texels // 32
+    np.testing.assert_array_equal(faces, (y // 8) * 4 + x // 8)
+
+
+def test_outside_unit_square_under_a_decal_is_refused_naming_the_faces():
+    uv, offsets = quads_uv(4, scale=1.5)  # faces with i or j == 3 reach past 1
+    check = logic.check_target_uv(uv, offsets, [0, 15], 64, "Asset")
+    assert not check.ok and check.outside_faces == [15]
+    assert "'Asset'" in check.errors[0] and "faces 15" in check.errors[0]
+    # Not under a decal: fine.
+    assert logic.check_target_uv(uv, offsets, [0, 1], 64).ok
+
+
+def test_stacked_islands_refused_under_a_decal_and_warned_elsewhere():
+    a_uv, a_off = quads_uv(2, scale=0.5)           # faces 0..3 on [0, 0.5]^2
+    b_uv, b_off = quads_uv(2, scale=0.5)           # faces 4..7 stacked on them
+    c_uv, c_off = quads_uv(2, scale=0.5, offset=(0.5, 0.5))  # faces 8..11 on their own
+    uv = np.concatenate([a_uv, b_uv, c_uv])
+    offsets = np.concatenate([a_off, b_off[1:] + a_off[-1], c_off[1:] + a_off[-1] + b_off[-1]])
+    # A decal on face 9 (own space): only a warning for the 8 stacked faces.
+    check = logic.check_target_uv(uv, offsets, [9], 64)
+    assert check.ok and check.overlapping_other_faces == 8 and "8 faces" in check.warnings[0]
+    # A decal on face 5 (stacked on face 1): refused, naming face 5 and its partner face 1.
+    check = logic.check_target_uv(uv, offsets, [5], 64)
+    assert not check.ok and (5, 1) in check.overlapping_decal_faces
+    assert "faces 5" in check.errors[0] and "face 5 shares texels with face 1" in check.errors[0]
+
+
+def test_mirrored_island_overlaps_are_found():
+    uv, offsets = quads_uv(1, scale=0.5)
+    mirrored = uv.copy()
+    mirrored[:, 0] = 0.5 - mirrored[:, 0]          # the same square, mirrored (reversed winding)
+    uv2 = np.concatenate([uv, mirrored])
+    offsets2 = np.array([0, 4, 8])
+    assert [tuple(p) for p in logic.shared_texels(uv2, offsets2, 16)] == [(0, 1)]
+    assert not logic.check_target_uv(uv2, offsets2, [1], 16).ok
+
+
+def test_adjacent_faces_sharing_an_edge_do_not_overlap():
+    # Triangles whose shared diagonal passes through texel centres (x == y) claim none of them twice.
+    uv = np.array([[0, 0], [1, 0], [1, 1], [0, 0], [1, 1], [0, 1]], dtype=float)
+    assert len(logic.shared_texels(uv, np.array([0, 3, 6]), 16)) == 0
+
+
+def test_bad_input_names_faces():
+    uv, offsets = quads_uv(2)
+    uv[5] = np.nan
+    with pytest.raises(ValueError, match="faces 1"):
+        logic.check_target_uv(uv, offsets, [0], 16)
+    with pytest.raises(ValueError, match="fewer than 3"):
+        logic.fan_triangles(np.array([0, 4, 6]))
+
+
+def test_file_names_never_overwrite_other_files(tmp_path):
+    folder = str(tmp_path)
+    first = logic.file_path(folder, "Suzanne.001", "COLOR", os.path.exists)
+    assert first == os.path.join(folder, "Suzanne.001_color.png")
+    open(first, "w").close()  # the user's own file of that name
+    assert logic.file_path(folder, "Suzanne.001", "COLOR", os.path.exists) == os.path.join(folder, "Suzanne.001_color_2.png")
+    # A file an earlier bake of this object wrote is replaced.
+    assert logic.file_path(folder, "Suzanne.001", "COLOR", os.path.exists, ours=[first]) == first
+    assert logic.safe_stem("a/b c:d") == "a_b_c_d" and logic.safe_stem("..") == "object"
+    assert logic.image_name("Cube", "ROUGHNESS") == "Cube baked roughness"
+
+
+def test_channels_are_checked_and_ordered():
+    assert logic.parse_channels({"emission", "COLOR"}) == ["COLOR", "EMISSION"]
+    with pytest.raises(ValueError, match="'SPECULAR'"):
+        logic.parse_channels(["SPECULAR"])
+    with pytest.raises(ValueError, match="no channel"):
+        logic.parse_channels([])
