@@ -7,6 +7,7 @@ packages=(g++ make cmake pkg-config libglm-dev libgtest-dev libtinyobjloader-dev
           python3-dev python3-numpy python3-pytest python3-venv pybind11-dev blender libcgal-dev
           libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libsm6 libgl1 libegl1  # bpy headless
           xvfb xauth libgl1-mesa-dri)  # the GUI test: Blender 3.4 under Xvfb with Mesa's software OpenGL
+packages+=(clang-14 libclang-rt-14-dev llvm-14)  # scripts/sanitize.sh: ASan, UBSan, libFuzzer, llvm-symbolizer
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -68,4 +69,13 @@ elif python313=$(find_python313); then
     scikit-build-core pybind11 > "$venv313/pip.log" 2>&1 || { tail -n 20 "$venv313/pip.log"; exit 1; }
 else
   echo "setup: no CPython 3.13 found (pyenv prefix 3.13, \$PYENV_ROOT/versions/3.13*, python3.13): no .venv313; the Blender 5.x tests will report as skipped"
+fi
+
+# Adobe Lagrange's DGPC, the measured peer of scripts/evaluate.sh and tests/python/test_evaluation.py.
+lagrange_version=6.49.0
+if ! "$venv/bin/python" -c "import lagrange.geodesic, importlib.metadata as m, sys; sys.exit(m.version('adobe-lagrange') != '$lagrange_version')" \
+    > /dev/null 2>&1; then
+  echo "setup: installing adobe-lagrange==$lagrange_version into .venv"
+  "$venv/bin/python" -m pip install -q --disable-pip-version-check "adobe-lagrange==$lagrange_version" \
+    > "$root/.venv/pip-lagrange.log" 2>&1 || { tail -n 20 "$root/.venv/pip-lagrange.log"; exit 1; }
 fi

@@ -1,8 +1,11 @@
 #pragma once
 // Private: a polygon face mapped into its best-fit plane, as the face source
-// (local_map.cpp) and the nearest-point query (nearest.cpp) both see it.
+// (local_map.cpp) and the nearest-point query (nearest.cpp) both see it, and
+// the convex split of non-convex faces (mesh.cpp) with its visibility test.
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
@@ -39,6 +42,55 @@ inline PolygonFrame polygon_frame(const Mesh& mesh, int f) {
   frame.e1 = glm::normalize(e1);
   frame.e2 = glm::cross(frame.normal, frame.e1);
   return frame;
+}
+
+/// polygon_frame with e2 (and the normal) reversed for a flipped face, so that
+/// the corners in the caller's order run counter-clockwise in the plane.
+inline PolygonFrame polygon_frame_ccw(const Mesh& mesh, int f) {
+  PolygonFrame frame = polygon_frame(mesh, f);
+  if (mesh.is_flipped(f)) {
+    frame.e2 = -frame.e2;
+    frame.normal = -frame.normal;
+  }
+  return frame;
+}
+
+/// Splits the counter-clockwise polygon `corners` into convex pieces by
+/// diagonals between its corners (ear clipping, then Hertel-Mehlhorn merging),
+/// and lists the corner pairs that see each other across pieces. Returns false,
+/// leaving `split` empty, when the polygon is convex (no corner turns right by
+/// more than a relative 1e-12), is not simple (self-touching, folded back,
+/// zero-length edges) or has more than 2048 corners: those keep the paper's
+/// chords. Cost: O(n^2) corner pairs, each followed across the pieces between them.
+bool split_polygon(const std::vector<glm::dvec2>& corners, FaceSplit& split);
+
+/// Does the point `p` see corner `target` of the counter-clockwise polygon
+/// `corners` along a segment inside the closed polygon? `p` is corner
+/// `p_corner` (>= 0), or lies on the edge from corner `p_edge` to the next
+/// (>= 0), or is inside (both -1). Conservative where the segment passes
+/// exactly through another corner: such paths are the same length through it.
+bool polygon_sees(const std::vector<glm::dvec2>& corners, const glm::dvec2& p, int p_corner, int p_edge,
+                  int target);
+
+/// The corners that corner k of a split face sees inside it (its neighbours,
+/// its pieces' corners, its sight lines), as a mask over the face's corners.
+inline std::vector<char> split_seen_from(const FaceSplit& split, int k) {
+  const int size = static_cast<int>(split.sight_offsets.size()) - 1;
+  std::vector<char> seen(size, 0);
+  seen[(k + 1) % size] = seen[(k + size - 1) % size] = 1;
+  for (int t = split.corner_piece_offsets[k]; t < split.corner_piece_offsets[k + 1]; ++t) {
+    const int p = split.corner_pieces[t];
+    for (int c = split.piece_offsets[p]; c < split.piece_offsets[p + 1]; ++c) seen[split.piece_corners[c]] = 1;
+  }
+  for (int s = split.sight_offsets[k]; s < split.sight_offsets[k + 1]; ++s) seen[split.sight_corners[s]] = 1;
+  return seen;
+}
+
+/// Face f's corners in the plane of polygon_frame_ccw(mesh, f).
+inline std::vector<glm::dvec2> flat_corners(const Mesh& mesh, int f, const PolygonFrame& frame) {
+  std::vector<glm::dvec2> flat;
+  for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c) flat.push_back(frame.flat(mesh.position(mesh.corner_vertex(c))));
+  return flat;
 }
 
 /// Winding number test: is `p` inside the (possibly non-convex) polygon whose
