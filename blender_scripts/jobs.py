@@ -6,8 +6,13 @@ A jobs file is {"jobs": [JOB, ...]}. A JOB holds "object" (required), optional
 "file", "output" and "render", and its decals: either a "decals" list of DECALs
 or one DECAL's keys at the top level. A DECAL holds one of "point": [x, y, z],
 "vertex": k or "cursor": true, a positive "size", and optional "rotation"
-(degrees), "up": [x, y, z], "image" and "uv_layer". Decal k of a job (0-based)
-writes the UV layer "uv_layer", by default "Decal" for k = 0, else "Decal_<k+1>".
+(degrees), "up": [x, y, z], "image" and "uv_layer", and its material channels:
+"normal" (a PNG), "roughness" and "metallic" (a PNG or a number in [0, 1]) and
+"emission" (a PNG); channels need "image" (its alpha is the decal's mask). Decal k
+of a job (0-based) writes the UV layer "uv_layer", by default "Decal" for k = 0,
+else "Decal_<k+1>". A job may bake its decals into the object's own UV map
+("bake": true, with optional "bake_uv", "bake_size" and "bake_dir") and export
+the object to glTF ("export": "out.glb" or ".gltf").
 """
 
 import json
@@ -19,8 +24,11 @@ import threading
 import time
 from dataclasses import dataclass
 
-JOB_KEYS = ("file", "object", "output", "render", "decals")
-DECAL_KEYS = ("point", "vertex", "cursor", "size", "rotation", "up", "image", "uv_layer")
+JOB_KEYS = ("file", "object", "output", "render", "decals", "bake", "bake_uv", "bake_size", "bake_dir", "export")
+DECAL_KEYS = ("point", "vertex", "cursor", "size", "rotation", "up", "image", "uv_layer", "normal", "roughness",
+              "metallic", "emission")
+CHANNEL_KEYS = ("normal", "roughness", "metallic", "emission")
+BAKE_KEYS = ("bake_uv", "bake_size", "bake_dir")
 RESULT_PREFIX = "dgpc-result: "
 
 
@@ -38,6 +46,14 @@ class Decal:
     rotation: float = 0.0           # degrees, counter-clockwise
     up: tuple | None = None
     image: str | None = None
+    normal: str | None = None
+    roughness: str | float | None = None   # a PNG path or a value in [0, 1]
+    metallic: str | float | None = None
+    emission: str | None = None
+
+    @property
+    def has_channels(self) -> bool:
+        return any(getattr(self, key) is not None for key in CHANNEL_KEYS)
 
 
 @dataclass(frozen=True)
@@ -49,6 +65,11 @@ class Job:
     output: str | None = None
     render: str | None = None
     listed: bool = False            # the decals came as a "decals" list
+    bake: bool = False
+    bake_uv: str | None = None      # None: the object's active render UV map
+    bake_size: int = 1024
+    bake_dir: str | None = None
+    export: str | None = None       # .glb or .gltf
 
 
 def default_uv_layer(k: int) -> str:
@@ -84,6 +105,17 @@ class _Checker:
             self.fail(key, f"must be a {'positive ' if positive else ''}number, got {json.dumps(value)}")
         if positive and value <= 0:
             self.fail(key, f"must be a positive number, got {json.dumps(value)}")
+        return float(value)
+
+    def path_or_unit(self, value, key):
+        """A PNG path, or a number in [0, 1] (a string that reads as a number is one)."""
+        if isinstance(value, str):
+            try:
+                value = float(value)
+            except ValueError:
+                return self.string(value, key)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= 1.0:
+            self.fail(key, f"must be an image file or a number in [0, 1], got {json.dumps(value)}")
         return float(value)
 
     def vector(self, value, key, nonzero=False):
@@ -123,8 +155,38 @@ def parse_decal(data: dict, k: int, where: str, label=_quoted) -> Decal:
     up = check.vector(data["up"], "up", nonzero=True) if data.get("up") is not None else None
     uv_layer = check.string(data.get("uv_layer"), "uv_layer") or default_uv_layer(k)
     image = check.string(data.get("image"), "image")
+    normal = check.string(data.get("normal"), "normal")
+    emission = check.string(data.get("emission"), "emission")
+    roughness, metallic = (check.path_or_unit(data[key], key) if data.get(key) is not None else None
+                           for key in ("roughness", "metallic"))
+    given = [key for key in CHANNEL_KEYS if data.get(key) is not None]
+    if given and image is None:
+        raise UsageError(f"{where}{label(given[0])} needs {label('image')} (its alpha is the decal's mask)")
     return Decal(base=base, size=size, uv_layer=uv_layer, point=point, vertex=vertex, rotation=rotation, up=up,
-                 image=image)
+                 image=image, normal=normal, roughness=roughness, metallic=metallic, emission=emission)
+
+
+def parse_bake(data: dict, check) -> dict:
+    """The job's bake and export keys (None meaning absent)."""
+    bake = data.get("bake")
+    if bake is not None and not isinstance(bake, bool):
+        check.fail("bake", f"must be true or false, got {json.dumps(bake)}")
+    out = {"bake": bool(bake)}
+    for key in BAKE_KEYS:
+        if data.get(key) is not None and not bake:
+            raise UsageError(f"{check.where}{check.label(key)} needs {check.label('bake')}")
+    out["bake_uv"] = check.string(data.get("bake_uv"), "bake_uv")
+    out["bake_dir"] = check.string(data.get("bake_dir"), "bake_dir")
+    size = data.get("bake_size")
+    if size is not None:
+        if isinstance(size, bool) or not isinstance(size, int) or not 1 <= size <= 16384:
+            check.fail("bake_size", f"must be a whole number of texels in 1..16384, got {json.dumps(size)}")
+        out["bake_size"] = size
+    export = check.string(data.get("export"), "export")
+    if export is not None and os.path.splitext(export)[1].lower() not in (".glb", ".gltf"):
+        check.fail("export", f"must name a .glb or .gltf file, got {json.dumps(export)}")
+    out["export"] = export
+    return out
 
 
 def _unknown(keys, allowed, where):
@@ -142,6 +204,7 @@ def parse_job(data, index: int, where: str | None = None, label=_quoted) -> Job:
     check = _Checker(where, label)
     obj = check.string(data.get("object"), "object", required=True)
     file, output, render = (check.string(data.get(key), key) for key in ("file", "output", "render"))
+    baking = parse_bake(data, check)
     if data.get("decals") is not None:
         inline = [key for key in DECAL_KEYS if data.get(key) is not None]
         if inline:
@@ -162,8 +225,8 @@ def parse_job(data, index: int, where: str | None = None, label=_quoted) -> Job:
                 raise UsageError(f"{where}decals[{k}]: {label('uv_layer')} '{decal.uv_layer}' is already the UV "
                                  f"layer of decals[{seen[decal.uv_layer]}]: give each decal its own")
             seen[decal.uv_layer] = k
-        return Job(index, obj, tuple(decals), file, output, render, listed=True)
-    return Job(index, obj, (parse_decal(data, 0, where, label),), file, output, render)
+        return Job(index, obj, tuple(decals), file, output, render, listed=True, **baking)
+    return Job(index, obj, (parse_decal(data, 0, where, label),), file, output, render, **baking)
 
 
 def parse_jobs(data, source: str = "jobs file") -> list:
@@ -189,7 +252,7 @@ def check_written_paths(jobs, source: str = "jobs file", start_file: str | None 
             readers.setdefault(os.path.abspath(start), []).append(j)
     written = {}
     for job in jobs:
-        for key in ("output", "render"):
+        for key in ("output", "render", "export"):
             path = getattr(job, key)
             if not path:
                 continue

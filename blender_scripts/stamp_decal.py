@@ -2,14 +2,21 @@
 
     blender -b FILE.blend --python-exit-code 1 --python blender_scripts/stamp_decal.py -- \\
         --object NAME (--cursor | --point X Y Z | --vertex K) --size S [--rotation DEG] [--up X Y Z] \\
-        [--uv-layer NAME] [--image PNG] [--output OUT.blend] [--render OUT.png] [--report REPORT.json]
+        [--uv-layer NAME] [--image PNG] [--normal PNG] [--roughness PNG|VALUE] [--metallic PNG|VALUE]
+        [--emission PNG] [--bake [--bake-uv NAME] [--bake-size N] [--bake-dir DIR]] [--export OUT.glb]
+        [--output OUT.blend] [--render OUT.png] [--report REPORT.json]
     blender -b [FILE.blend] --python-exit-code 1 --python blender_scripts/stamp_decal.py -- \\
         --batch JOBS.json [--jobs N] [--shard K/N] [--report REPORT.json]
 
 (With PyPI's bpy module: `python blender_scripts/stamp_decal.py [--] ARGS`.)
 
 A jobs file is {"jobs": [{...}, ...]}; the keys are described in jobs.py and the
-README. Each job starts afresh from its own "file", or else from the file
+README. --bake bakes the stamped decals (with their channels) into new images on
+the object's own UV map (--bake-uv, default its render UV map), at --bake-size
+texels (default 1024), into --bake-dir (default "baked" beside --export or
+--output, else beside the .blend), and gives the object a copy of its material
+that reads them; --export writes the object as glTF (.glb or .gltf) with
+Blender's bundled exporter, after the bake. Each job starts afresh from its own "file", or else from the file
 Blender was started with (its startup scene when it had none), so no job sees
 another's results. --jobs N runs the jobs in N worker processes, --shard K/N
 only those with index i % N == K. Each finished job prints `job I/N ok|failed
@@ -42,7 +49,9 @@ from dgpc_decal import core, material, stamping  # noqa: E402
 SCRIPT = os.path.abspath(__file__)
 OPTIONS = {"object": "--object", "point": "--point", "vertex": "--vertex", "cursor": "--cursor", "size": "--size",
            "rotation": "--rotation", "up": "--up", "uv_layer": "--uv-layer", "image": "--image",
-           "output": "--output", "render": "--render"}
+           "output": "--output", "render": "--render", "normal": "--normal", "roughness": "--roughness",
+           "metallic": "--metallic", "emission": "--emission", "bake": "--bake", "bake_uv": "--bake-uv",
+           "bake_size": "--bake-size", "bake_dir": "--bake-dir", "export": "--export"}
 
 
 class Parser(argparse.ArgumentParser):
@@ -82,6 +91,15 @@ def parse(argv):
     p.add_argument("--up", type=float, nargs=3, metavar=("X", "Y", "Z"), help="world up (default +Z, or +Y)")
     p.add_argument("--uv-layer", help="UV layer to write (default Decal)")
     p.add_argument("--image", help="PNG to show through the decal UVs")
+    p.add_argument("--normal", help="tangent-space normal map PNG of the decal (needs --image)")
+    p.add_argument("--roughness", help="roughness of the decal: a PNG or a value in [0, 1]")
+    p.add_argument("--metallic", help="metallic of the decal: a PNG or a value in [0, 1]")
+    p.add_argument("--emission", help="emission PNG of the decal")
+    p.add_argument("--bake", action="store_true", default=None, help="bake the decals into the object's UV map")
+    p.add_argument("--bake-uv", help="UV map to bake into (default: the object's render UV map)")
+    p.add_argument("--bake-size", type=positive_int, help="baked image size in texels (default 1024)")
+    p.add_argument("--bake-dir", help="folder of the baked PNGs")
+    p.add_argument("--export", help="write the object as glTF here (.glb or .gltf), after the bake")
     p.add_argument("--output", help="save the .blend here")
     p.add_argument("--render", help="render a PNG with Cycles here")
     p.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)  # internal: a --jobs worker
@@ -118,13 +136,20 @@ def stamp_decals(job: joblib.Job) -> list:
         bpy.context.view_layer.objects.active = obj
         bpy.ops.object.mode_set(mode="OBJECT")
     done = []
+    # Channels and bakes go through the decal stack (its node groups carry the channels,
+    # its records tell the bake where the decals are); plain decals keep material.py's nodes.
+    stacked = job.bake or any(d.has_channels for d in job.decals)
     for k, decal in enumerate(job.decals):
         try:
-            done.append(stamp_one(obj, decal))
+            done.append(stamp_stacked(obj, decal) if stacked else stamp_one(obj, decal))
         except Exception as error:
             if job.listed:
                 raise ValueError(f"decals[{k}]: {error_text(error)}") from error
             raise
+    if job.bake:
+        bake_job(obj, job)
+    if job.export:
+        export_gltf(obj, os.path.abspath(job.export))
     if job.output:
         bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(job.output))
     if job.render:
@@ -148,6 +173,94 @@ def stamp_one(obj, decal: joblib.Decal) -> tuple:
     print(f"stamp_decal: stamped '{decal.uv_layer}' on {obj.name}: {result.covered_faces} faces, "
           f"max |sigma| {result.max_abs_sigma:.3f}, source {result.source['kind']}", flush=True)
     return decal.uv_layer, int(result.covered_faces), float(result.max_abs_sigma)
+
+
+def _load_image(path, what, data=False):
+    full = os.path.abspath(path)
+    if not os.path.isfile(full):
+        raise ValueError(f"{what} image '{path}' does not exist")
+    image = bpy.data.images.load(full, check_existing=True)
+    if data and image.colorspace_settings.name != "Non-Color":
+        image.colorspace_settings.name = "Non-Color"
+    return image
+
+
+def channel_settings(decal: joblib.Decal) -> dict:
+    """The stack record's channel fields of a jobs-file decal."""
+    out = {}
+    if decal.normal:
+        out["normal_image"] = _load_image(decal.normal, "normal", data=True)
+    for key in ("roughness", "metallic"):
+        value = getattr(decal, key)
+        if value is None:
+            continue
+        out[f"use_{key}"] = True
+        if isinstance(value, str):
+            out[f"{key}_image"] = _load_image(value, key, data=True)
+        else:
+            out[key] = float(value)
+    if decal.emission:
+        out["use_emission"] = True
+        out["emission_image"] = _load_image(decal.emission, "emission")
+    return out
+
+
+def stamp_stacked(obj, decal: joblib.Decal) -> tuple:
+    """One decal through the decal stack (the named layer's contract: [0, 1] UVs inside,
+    (-1, -1) elsewhere, and its _distance and _angle attributes), with its channels."""
+    from dgpc_decal import decal_logic, stack
+
+    if decal.image is None:
+        raise ValueError("a decal without 'image' cannot be baked: give it an image")
+    image = _load_image(decal.image, "decal")
+    where = {"vertex": decal.vertex} if decal.base == "VERTEX" else {
+        "point": tuple(decal.point) if decal.base == "POINT" else tuple(bpy.context.scene.cursor.location)}
+    up = (0.0, 0.0, 0.0)
+    if decal.up is not None:
+        from mathutils import Vector
+
+        up = tuple(obj.matrix_world.to_3x3().inverted_safe() @ Vector(decal.up))
+    settings = dict(size=decal.size, rotation=math.radians(decal.rotation), up=up, image=image,
+                    aspect=decal_logic.image_aspect(*image.size), uv_layer=decal.uv_layer, name=decal.uv_layer,
+                    **channel_settings(decal))
+    record, report = stack.stamp(obj, settings, where)
+    for warning in report.warnings:
+        print(f"stamp_decal: warning: {decal.uv_layer}: {warning}", file=sys.stderr)
+    print(f"stamp_decal: stamped '{decal.uv_layer}' on {obj.name}: {report.covered_faces} faces, "
+          f"max |sigma| {report.max_abs_sigma:.3f}", flush=True)
+    return decal.uv_layer, int(report.covered_faces), float(report.max_abs_sigma)
+
+
+def bake_job(obj, job: joblib.Job):
+    from dgpc_decal import bake
+
+    folder = job.bake_dir
+    if folder is None:
+        beside = job.export or job.output
+        folder = os.path.join(os.path.dirname(os.path.abspath(beside)), "baked") if beside else "//baked"
+    result = bake.bake_decals(obj, uv_map=job.bake_uv or "", size=job.bake_size, folder=os.path.abspath(folder)
+                              if not folder.startswith("//") else folder,
+                              log=lambda line: print(line, flush=True))
+    for warning in result["warnings"]:
+        print(f"stamp_decal: warning: bake: {warning}", file=sys.stderr)
+
+
+def export_gltf(obj, path: str):
+    """The object alone, with Blender's bundled glTF exporter."""
+    import addon_utils
+
+    if not addon_utils.check("io_scene_gltf2")[1]:
+        addon_utils.enable("io_scene_gltf2", default_set=False)
+    folder = os.path.dirname(path)
+    if not os.path.isdir(folder):
+        raise ValueError(f"export '{path}': its folder does not exist")
+    for other in bpy.context.view_layer.objects:
+        other.select_set(False)
+    obj.select_set(True)
+    bpy.context.view_layer.objects.active = obj
+    fmt = "GLB" if path.lower().endswith(".glb") else "GLTF_SEPARATE"
+    bpy.ops.export_scene.gltf(filepath=path, export_format=fmt, use_selection=True)
+    print(f"stamp_decal: exported {obj.name} to {path}", flush=True)
 
 
 def open_fresh(path: str):

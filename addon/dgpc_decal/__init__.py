@@ -19,13 +19,13 @@ def register():
     global _classes
     import bpy
 
-    from . import bake, place, stack_ops, ui
+    from . import bake, channels, place, stack_ops, ui
     from .ops import DGPC_OT_stamp_decal
     from .props import DGPC_Settings
     from .stack_props import DGPC_Decal, DGPC_ObjectDecals
 
     _classes = (DGPC_Settings, DGPC_Decal, DGPC_ObjectDecals, DGPC_OT_stamp_decal, *stack_ops.CLASSES,
-                place.DGPC_OT_place_decal, place.DGPC_OT_edit_decal, *bake.CLASSES, *ui.CLASSES)
+                place.DGPC_OT_place_decal, place.DGPC_OT_edit_decal, *bake.CLASSES, *ui.CLASSES, *channels.PANELS)
     for cls in _classes:
         bpy.utils.register_class(cls)
     bpy.types.Scene.dgpc = bpy.props.PointerProperty(type=DGPC_Settings)

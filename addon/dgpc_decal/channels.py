@@ -40,26 +40,35 @@ def principled_input(name: str) -> str:
     return name
 
 
+def _changed(self, context):
+    """A channel edited in the panel: rebuild the stack's groups and chains."""
+    from . import decal_material
+
+    obj = self.id_data
+    if isinstance(obj, bpy.types.Object) and obj.type == "MESH" and self.kind == "LAYER":
+        decal_material.restack(obj, obj.dgpc.decals)
+
+
 class ChannelProperties:
     """The channel fields of a decal record (inherited by stack_props.DGPC_Decal)."""
 
-    normal_image: PointerProperty(name="Normal Map", type=bpy.types.Image,
+    normal_image: PointerProperty(name="Normal Map", type=bpy.types.Image, update=_changed,
                                   description="Tangent-space normal map (OpenGL convention, +Y up)")
-    normal_strength: FloatProperty(name="Normal Strength", default=1.0, min=0.0, soft_max=4.0)
-    use_roughness: BoolProperty(name="Roughness", default=False, description="The decal sets the roughness")
-    roughness: FloatProperty(name="Roughness Value", default=0.5, min=0.0, max=1.0, subtype="FACTOR")
-    roughness_image: PointerProperty(name="Roughness Map", type=bpy.types.Image,
+    normal_strength: FloatProperty(name="Normal Strength", default=1.0, update=_changed, min=0.0, soft_max=4.0)
+    use_roughness: BoolProperty(name="Roughness", default=False, update=_changed, description="The decal sets the roughness")
+    roughness: FloatProperty(name="Roughness Value", default=0.5, update=_changed, min=0.0, max=1.0, subtype="FACTOR")
+    roughness_image: PointerProperty(name="Roughness Map", type=bpy.types.Image, update=_changed,
                                      description="Roughness image (its red channel); none: the constant")
-    use_metallic: BoolProperty(name="Metallic", default=False, description="The decal sets the metallic")
-    metallic: FloatProperty(name="Metallic Value", default=1.0, min=0.0, max=1.0, subtype="FACTOR")
-    metallic_image: PointerProperty(name="Metallic Map", type=bpy.types.Image,
+    use_metallic: BoolProperty(name="Metallic", default=False, update=_changed, description="The decal sets the metallic")
+    metallic: FloatProperty(name="Metallic Value", default=1.0, update=_changed, min=0.0, max=1.0, subtype="FACTOR")
+    metallic_image: PointerProperty(name="Metallic Map", type=bpy.types.Image, update=_changed,
                                     description="Metallic image (its red channel); none: the constant")
-    use_emission: BoolProperty(name="Emission", default=False, description="The decal emits light")
-    emission_color: FloatVectorProperty(name="Emission Color", size=3, subtype="COLOR", default=(1.0, 1.0, 1.0),
+    use_emission: BoolProperty(name="Emission", default=False, update=_changed, description="The decal emits light")
+    emission_color: FloatVectorProperty(name="Emission Color", size=3, update=_changed, subtype="COLOR", default=(1.0, 1.0, 1.0),
                                         min=0.0, soft_max=1.0)
-    emission_image: PointerProperty(name="Emission Map", type=bpy.types.Image,
+    emission_image: PointerProperty(name="Emission Map", type=bpy.types.Image, update=_changed,
                                     description="Emission image; none: the constant colour")
-    emission_strength: FloatProperty(name="Emission Strength", default=1.0, min=0.0, soft_max=10.0)
+    emission_strength: FloatProperty(name="Emission Strength", default=1.0, update=_changed, min=0.0, soft_max=10.0)
 
 
 CHANNEL_FIELDS = tuple(ChannelProperties.__annotations__)
@@ -380,3 +389,48 @@ def operator_settings(op) -> dict:
             value = tuple(value)
         out[key] = value
     return out
+
+
+class DGPC_PT_channels(bpy.types.Panel):
+    """The active decal's channels, and the bake of the stack."""
+
+    bl_label = "Channels and Bake"
+    bl_idname = "DGPC_PT_channels"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "DGPC"
+    bl_parent_id = "DGPC_PT_main"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type == "MESH"
+
+    def draw(self, context):
+        obj = context.active_object
+        stack = obj.dgpc
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        if 0 <= stack.active_index < len(stack.decals):
+            decal = stack.decals[stack.active_index]
+            col = layout.column()
+            col.template_ID(decal, "normal_image", open="image.open")
+            col.prop(decal, "normal_strength", text="Strength")
+            for key in ("roughness", "metallic"):
+                row = col.row(heading=key.title())
+                row.prop(decal, f"use_{key}", text="")
+                sub = row.row()
+                sub.active = getattr(decal, f"use_{key}")
+                sub.prop(decal, key, text="")
+                col.template_ID(decal, f"{key}_image", open="image.open")
+            row = col.row(heading="Emission")
+            row.prop(decal, "use_emission", text="")
+            row.prop(decal, "emission_color", text="")
+            col.prop(decal, "emission_strength", text="Strength")
+            col.template_ID(decal, "emission_image", open="image.open")
+        layout.operator("dgpc.bake_decals", icon="RENDER_STILL")
+
+
+PANELS = (DGPC_PT_channels,)

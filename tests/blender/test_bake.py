@@ -269,3 +269,156 @@ def test_bake_on_a_blender_that_bakes_nothing_is_refused(scene, tmp_path):
     with pytest.raises(RuntimeError, match="Cycles baked nothing"):
         bake(tmp_path, channels={"COLOR"})
     assert obj.material_slots[0].material == mat and os.listdir(tmp_path) == []
+
+
+# === The batch script: stamp, bake, export, read back
+
+
+def uv_at(obj, uv_name, origin, direction):
+    """(world point, UV on `uv_name`) where a ray first meets `obj` (object = world here)."""
+    from mathutils import Vector
+    from mathutils.geometry import barycentric_transform
+
+    hit, location, normal, face = obj.ray_cast(Vector(origin), Vector(direction))
+    assert hit, (origin, direction)
+    mesh = obj.data
+    poly = mesh.polygons[face]
+    loops = list(poly.loop_indices)
+    uv = mesh.uv_layers[uv_name].data
+    for k in range(1, len(loops) - 1):  # the fan triangle that holds the point
+        tri = [loops[0], loops[k], loops[k + 1]]
+        p = [mesh.vertices[mesh.loops[li].vertex_index].co for li in tri]
+        q = [Vector((*uv[li].uv, 0.0)) for li in tri]
+        b = barycentric_transform(location, *p, Vector((1, 0, 0)), Vector((0, 1, 0)), Vector((0, 0, 1)))
+        if min(b) >= -1e-5:
+            w = b / sum(b)
+            return location, tuple((q[0] * w[0] + q[1] * w[1] + q[2] * w[2])[:2])
+    raise AssertionError("the hit point is in none of the face's triangles")
+
+
+def write_png(path, rgba, data=False):  # noqa: D103
+    image = solid_image(os.path.basename(path), rgba, data=data)
+    image.filepath_raw = path
+    image.file_format = "PNG"
+    image.save()
+    return path
+
+
+FOREHEAD = ((0.0, -3.0, 0.45), (0.0, 1.0, 0.0))
+CHEEK = ((0.45, -3.0, -0.1), (0.0, 1.0, 0.0))
+BACK = ((0.0, 3.0, 0.2), (0.0, -1.0, 0.0))
+
+
+@needs_bake
+def test_a_job_stamps_two_decals_on_suzanne_bakes_and_exports_a_glb_that_shows_them(scene, tmp_path):
+    import json
+    import sys
+
+    scripts = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                           "blender_scripts")
+    sys.path.insert(0, scripts)
+    import stamp_decal
+
+    bpy.ops.mesh.primitive_monkey_add()
+    obj = bpy.context.active_object
+    obj.name = "Suzanne"
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="SELECT")
+    bpy.ops.mesh.subdivide(number_cuts=1)
+    bpy.ops.uv.smart_project(island_margin=0.02)  # the asset's own UV map, islands apart
+    bpy.ops.object.mode_set(mode="OBJECT")
+    obj.data.uv_layers[0].name = "Asset UV"
+    base_material(obj, colour=(0.0, 1.0, 0.0, 1.0))
+    blend = str(tmp_path / "suzanne.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=blend)
+    forehead, forehead_uv = uv_at(obj, "Asset UV", *FOREHEAD)
+    cheek, cheek_uv = uv_at(obj, "Asset UV", *CHEEK)
+    job = {"file": blend, "object": "Suzanne", "bake": True, "bake_size": 128, "bake_dir": str(tmp_path / "baked"),
+           "export": str(tmp_path / "suzanne.glb"),
+           "decals": [{"point": list(forehead), "size": 0.3, "image": write_png(str(tmp_path / "red.png"),
+                                                                                (1, 0, 0, 1))},
+                      {"point": list(cheek), "size": 0.25, "image": write_png(str(tmp_path / "blue.png"), (0, 0, 1, 1)),
+                       "roughness": 0.3, "normal": write_png(str(tmp_path / "flat.png"), encoded((0, 0, 1)), True)}]}
+    (tmp_path / "jobs.json").write_text(json.dumps({"jobs": [job]}))
+    stamp_decal.main(["--batch", str(tmp_path / "jobs.json"), "--report", str(tmp_path / "report.json")])
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert report["failed"] == 0, report
+    assert sorted(os.listdir(tmp_path / "baked")) == sorted(
+        f"Suzanne_{c}.png" for c in ("color", "normal", "roughness", "metallic", "emission"))
+
+    # Read the .glb back with Blender's importer, in an empty scene.
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    bpy.ops.import_scene.gltf(filepath=str(tmp_path / "suzanne.glb"))
+    imported = next(o for o in bpy.context.scene.objects if o.type == "MESH")
+    mat = imported.material_slots[0].material
+    bsdf = principled(mat)
+    tex = bsdf.inputs["Base Color"].links[0].from_node
+    assert tex.bl_idname == "ShaderNodeTexImage"
+    uv_name = (tex.inputs["Vector"].links[0].from_node.uv_map if tex.inputs["Vector"].is_linked
+               else imported.data.uv_layers.active.name)
+    for ray, colour in ((FOREHEAD, (1, 0, 0)), (CHEEK, (0, 0, 1)), (BACK, (0, 1, 0))):
+        _, uv = uv_at(imported, uv_name, *ray)
+        np.testing.assert_allclose(texel(tex.image, *uv)[:3], colour, atol=3 / 255, err_msg=str(ray))
+    # Roughness and metallic come back as one glTF texture (G roughness, B metallic): the decal's 0.3 at the cheek.
+    rough = bsdf.inputs["Roughness"].links[0].from_node
+    while rough.bl_idname != "ShaderNodeTexImage":
+        rough = rough.inputs[0].links[0].from_node
+    _, uv = uv_at(imported, uv_name, *CHEEK)
+    assert texel(rough.image, *uv)[1] == pytest.approx(0.3, abs=3 / 255)
+    _, uv = uv_at(imported, uv_name, *BACK)
+    assert texel(rough.image, *uv)[1] == pytest.approx(0.8, abs=3 / 255)
+
+
+def _stamp_decal_module():
+    import sys
+
+    scripts = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                           "blender_scripts")
+    sys.path.insert(0, scripts)
+    import stamp_decal
+
+    return stamp_decal
+
+
+def test_command_line_bake_options_are_checked(scene, capsys):
+    stamp_decal = _stamp_decal_module()
+    for args, message in ((["--bake-size", "64"], "--bake-size needs --bake"),
+                          (["--roughness", "2"], "--roughness must be an image file or a number in [0, 1]"),
+                          (["--export", "x.fbx"], "--export must name a .glb or .gltf file")):
+        with pytest.raises(SystemExit) as done:
+            stamp_decal.main(["--object", "Grid", "--point", "1", "1", "0", "--size", "1", "--image", "a.png", *args])
+        assert done.value.code == 2
+        assert message in capsys.readouterr().err
+
+
+@needs_bake
+def test_command_line_stamps_with_channels_bakes_and_exports(scene, tmp_path):
+    stamp_decal = _stamp_decal_module()
+    obj = grid_object(n=8, h=0.25, name="Grid")
+    planar_uv(obj)
+    base_material(obj)
+    red = write_png(str(tmp_path / "red.png"), (1, 0, 0, 1))
+    glb = str(tmp_path / "grid.glb")
+    stamp_decal.main(["--object", "Grid", "--point", "1", "1", "0", "--size", "1", "--image", red, "--roughness",
+                      "0.3", "--metallic", "1", "--bake", "--bake-size", "32", "--export", glb])
+    baked = obj.material_slots[0].material
+    assert baked.name == "Asset Baked" and os.path.isfile(glb)
+    folder = tmp_path / "baked"  # beside the export
+    assert "Grid_color.png" in os.listdir(folder)
+    image = baked.node_tree.nodes["Baked metallic"].image
+    assert texel(image, *CENTRE_UV)[0] == pytest.approx(1.0, abs=2 / 255)
+    assert texel(image, *AWAY_UV)[0] == pytest.approx(0.0, abs=2 / 255)
+
+
+def test_a_channel_edited_on_the_record_updates_the_material(scene):
+    obj, mat = channel_decal(scene)  # colour only: the Mix Shader chain
+    bsdf = principled(mat)
+    assert not bsdf.inputs["Roughness"].is_linked
+    decal = obj.dgpc.decals[0]
+    decal.use_roughness = True  # as the panel's checkbox does
+    group_node = mat.node_tree.nodes["DGPC Decal " + decal.uid]
+    assert bsdf.inputs["Roughness"].links[0].from_node == group_node
+    assert "DGPC Ch Roughness Mix" in group_node.node_tree.nodes
+    decal.use_roughness = False
+    assert not bsdf.inputs["Roughness"].is_linked
+    assert "DGPC Ch Roughness Mix" not in group_node.node_tree.nodes
