@@ -422,3 +422,100 @@ def test_a_channel_edited_on_the_record_updates_the_material(scene):
     decal.use_roughness = False
     assert not bsdf.inputs["Roughness"].is_linked
     assert "DGPC Ch Roughness Mix" not in group_node.node_tree.nodes
+
+
+# === A normal-map decal renders as the same image through a plain UV map
+
+
+def _render(path):
+    scene = bpy.context.scene
+    scene.render.engine = "CYCLES"
+    scene.cycles.device = "CPU"
+    scene.cycles.samples = 16
+    scene.cycles.seed = 7
+    scene.cycles.use_denoising = False
+    scene.view_settings.view_transform = "Standard"
+    scene.render.resolution_x = scene.render.resolution_y = 32
+    scene.render.resolution_percentage = 100
+    scene.render.image_settings.file_format = "PNG"
+    scene.render.filepath = path
+    bpy.ops.render.render(write_still=True)
+    image = bpy.data.images.load(path)
+    px = np.empty(32 * 32 * 4, dtype=np.float32)
+    image.pixels.foreach_get(px)
+    bpy.data.images.remove(image)
+    return px.reshape(32, 32, 4)[:, :, :3]
+
+
+def _plane_scene():
+    """The 2 x 2 plane seen from above (orthographic, pixel (i, j) over x = (i + 0.5) / 16),
+    lit by a low sun so that normals show."""
+    import math
+
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    import addon_utils
+
+    addon_utils.enable("dgpc_decal", default_set=False)
+    obj = grid_object(n=8, h=0.25, name="Plane")
+    mat = base_material(obj, colour=(1.0, 1.0, 1.0, 1.0), roughness=0.5)
+    cam_data = bpy.data.cameras.new("Camera")
+    cam_data.type, cam_data.ortho_scale = "ORTHO", 2.0
+    cam = bpy.data.objects.new("Camera", cam_data)
+    cam.location = (1.0, 1.0, 5.0)
+    bpy.context.scene.collection.objects.link(cam)
+    bpy.context.scene.camera = cam
+    sun_data = bpy.data.lights.new("Sun", type="SUN")
+    sun_data.energy = 3.0
+    sun = bpy.data.objects.new("Sun", sun_data)
+    sun.rotation_euler = (math.radians(60), 0.0, math.radians(30))
+    bpy.context.scene.collection.objects.link(sun)
+    return obj, mat
+
+
+def _bumps(name):
+    """A 16 x 16 tangent-space normal map: normals tilted by sines in u and v."""
+    image = bpy.data.images.new(name, 16, 16, alpha=True)
+    image.colorspace_settings.name = "Non-Color"
+    x, y = np.meshgrid((np.arange(16) + 0.5) / 16, (np.arange(16) + 0.5) / 16)
+    n = np.stack([0.5 * np.sin(2 * np.pi * x), 0.4 * np.cos(2 * np.pi * y), np.ones_like(x)], axis=-1)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    rgba = np.concatenate([0.5 * n + 0.5, np.ones_like(x)[..., None]], axis=-1)
+    image.pixels.foreach_set(rgba.astype(np.float32).ravel())
+    return image
+
+
+@pytest.mark.skipif(bpy.app.version < (3, 4, 0), reason="Blender 3.4+")
+def test_a_normal_map_decal_renders_like_the_image_through_an_aligned_plain_uv_map(scene, tmp_path):
+    # 1. The plain plane.
+    obj, mat = _plane_scene()
+    plain = _render(str(tmp_path / "plain.png"))
+    # 2. The decal: a white colour image (the mask; the plane is white) and the normal map.
+    obj, mat = _plane_scene()
+    white = solid_image("White", (1, 1, 1, 1))
+    _bumps("Bumps")
+    bpy.context.scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=1.0, image="White", normal_image="Bumps") == {"FINISHED"}
+    decal = _render(str(tmp_path / "decal.png"))
+    # 3. The same image on the same region through a plain UV map: u = x - 0.5, v = y - 0.5 there.
+    obj, mat = _plane_scene()
+    planar_uv(obj, "Ref", scale=1.0, offset=(-0.5, -0.5))
+    bumps = _bumps("Bumps")
+    tree, bsdf = mat.node_tree, principled(mat)
+    uv = tree.nodes.new("ShaderNodeUVMap")
+    uv.uv_map = "Ref"
+    tex = tree.nodes.new("ShaderNodeTexImage")
+    tex.image, tex.extension = bumps, "CLIP"
+    nm = tree.nodes.new("ShaderNodeNormalMap")
+    nm.uv_map = "Ref"
+    tree.links.new(uv.outputs["UV"], tex.inputs["Vector"])
+    tree.links.new(tex.outputs["Color"], nm.inputs["Color"])
+    tree.links.new(nm.outputs["Normal"], bsdf.inputs["Normal"])
+    reference = _render(str(tmp_path / "reference.png"))
+    # Inside the decal (x, y in [0.5, 1.5]: pixels 8..23, one pixel in from its edge).
+    inside = (slice(9, 23), slice(9, 23))
+    assert np.abs(decal[inside] - plain[inside]).mean() > 10 / 255  # the normal map shows
+    assert np.abs(decal[inside] - reference[inside]).mean() <= 2 / 255
+    # Outside it (a pixel away from the edge): the plain plane's render.
+    outside = np.ones((32, 32), dtype=bool)
+    outside[7:25, 7:25] = False
+    assert np.abs(decal[outside] - plain[outside]).max() <= 2 / 255
