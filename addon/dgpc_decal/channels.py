@@ -47,6 +47,8 @@ def _changed(self, context):
     obj = self.id_data
     if isinstance(obj, bpy.types.Object) and obj.type == "MESH" and self.kind == "LAYER":
         decal_material.restack(obj, obj.dgpc.decals)
+    elif self.kind == "OBJECT" and self.decal_object is not None and self.decal_object.data.materials:
+        object_material_channels(self.decal_object.data.materials[0], self, "UVMap")
 
 
 class ChannelProperties:
@@ -225,6 +227,42 @@ def build_group_channels(group, decal) -> None:
         links.new(gin.outputs["Normal"], gout.inputs["Normal"])
     for k, node in enumerate(n for n in nodes if n.name.startswith(PREFIX)):
         node.location = (-600 + 200 * (k % 4), -500 - 220 * (k // 4))
+
+
+def object_material_channels(mat, decal, uv_layer: str) -> None:
+    """A mesh-decal object's material (decal_material.decal_object_material): the channels
+    straight into its own Principled BSDF, through the object's own UVs (the mask is its
+    Mix Shader over transparency)."""
+    tree = mat.node_tree
+    nodes, links = tree.nodes, tree.links
+    for node in [n for n in nodes if n.name.startswith(PREFIX)]:
+        nodes.remove(node)
+    uv_node = next((n for n in nodes if n.bl_idname == "ShaderNodeUVMap"), None)
+    shader = next((n for n in nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"), None)
+    if uv_node is None or shader is None:
+        return
+    uv = uv_node.outputs["UV"]
+    for name, use, value, image in (("Roughness", decal.use_roughness, decal.roughness, decal.roughness_image),
+                                    ("Metallic", decal.use_metallic, decal.metallic, decal.metallic_image)):
+        if image is not None:
+            links.new(_texture(nodes, links, uv, image, name, True).outputs["Color"], shader.inputs[name])
+        elif use:
+            shader.inputs[name].default_value = value
+    if decal.use_emission or decal.emission_image is not None:
+        socket = shader.inputs[bl_compat.PRINCIPLED_EMISSION]
+        if decal.emission_image is not None:
+            links.new(_texture(nodes, links, uv, decal.emission_image, "Emission", False).outputs["Color"], socket)
+        else:
+            socket.default_value = (*decal.emission_color, 1.0)
+        shader.inputs["Emission Strength"].default_value = decal.emission_strength
+    if decal.normal_image is not None:
+        tex = _texture(nodes, links, uv, decal.normal_image, "Normal", True)
+        normal_map = nodes.new("ShaderNodeNormalMap")
+        normal_map.name = PREFIX + "Normal Map"
+        normal_map.uv_map = uv_layer  # the mesh-decal object's own UVs: its tangents
+        normal_map.inputs["Strength"].default_value = decal.normal_strength
+        links.new(tex.outputs["Color"], normal_map.inputs["Color"])
+        links.new(normal_map.outputs["Normal"], shader.inputs["Normal"])
 
 
 # === Materials

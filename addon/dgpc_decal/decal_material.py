@@ -207,4 +207,7 @@ def decal_object_material(decal, uv_layer: str):
         mat.blend_method = "HASHED"
     if hasattr(mat, "shadow_method"):
         mat.shadow_method = "NONE"
+    from . import channels  # normal, roughness, metallic, emission on the object's own UVs (issue 12)
+
+    channels.object_material_channels(mat, decal, uv_layer)
     return mat

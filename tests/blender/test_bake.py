@@ -519,3 +519,22 @@ def test_a_normal_map_decal_renders_like_the_image_through_an_aligned_plain_uv_m
     outside = np.ones((32, 32), dtype=bool)
     outside[7:25, 7:25] = False
     assert np.abs(decal[outside] - plain[outside]).max() <= 2 / 255
+
+
+def test_a_mesh_decal_object_takes_the_channels_on_its_own_uvs(scene):
+    solid_image("Flat", encoded((0, 0, 1)), data=True)
+    obj, mat = channel_decal(scene, normal_image="Flat", use_roughness=True, roughness=0.2, use_metallic=True,
+                             metallic=1.0)
+    assert bpy.ops.dgpc.extract_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
+    decal = obj.dgpc.decals[0]
+    assert decal.kind == "OBJECT"
+    own = decal.decal_object.data.materials[0]
+    bsdf = principled(own)
+    assert bsdf.inputs["Roughness"].default_value == pytest.approx(0.2)
+    assert bsdf.inputs["Metallic"].default_value == pytest.approx(1.0)
+    nm = bsdf.inputs["Normal"].links[0].from_node
+    assert nm.bl_idname == "ShaderNodeNormalMap" and nm.uv_map == "UVMap"
+    assert nm.uv_map in decal.decal_object.data.uv_layers
+    decal.use_metallic = False  # edited on the record: the object's material follows
+    decal.roughness = 0.6
+    assert bsdf.inputs["Roughness"].default_value == pytest.approx(0.6)
