@@ -427,11 +427,11 @@ def test_a_channel_edited_on_the_record_updates_the_material(scene):
 # === A normal-map decal renders as the same image through a plain UV map
 
 
-def _render(path):
+def _render(path, samples=16):
     scene = bpy.context.scene
     scene.render.engine = "CYCLES"
     scene.cycles.device = "CPU"
-    scene.cycles.samples = 16
+    scene.cycles.samples = samples
     scene.cycles.seed = 7
     scene.cycles.use_denoising = False
     scene.view_settings.view_transform = "Standard"
@@ -538,3 +538,24 @@ def test_a_mesh_decal_object_takes_the_channels_on_its_own_uvs(scene):
     decal.use_metallic = False  # edited on the record: the object's material follows
     decal.roughness = 0.6
     assert bsdf.inputs["Roughness"].default_value == pytest.approx(0.6)
+
+
+@needs_bake
+def test_the_reimported_glb_renders_like_the_live_stack(scene, tmp_path):
+    obj, mat = _plane_scene()
+    planar_uv(obj)
+    solid_image("Red", (1, 0, 0, 1))
+    _bumps("Bumps")
+    bpy.context.scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=1.0, image="Red", normal_image="Bumps", use_roughness=True, roughness=0.15) == {"FINISHED"}
+    live = _render(str(tmp_path / "live.png"), samples=128)  # another object: another noise, kept small
+    assert bake(tmp_path, size=128) == {"FINISHED"}
+    glb = str(tmp_path / "plane.glb")
+    bpy.ops.export_scene.gltf(filepath=glb, export_format="GLB", use_selection=True)
+    _plane_scene()
+    plane = bpy.data.objects["Plane"]
+    bpy.data.objects.remove(plane)  # the stage only: the plane comes from the .glb
+    bpy.ops.import_scene.gltf(filepath=glb)
+    again = _render(str(tmp_path / "again.png"), samples=128)
+    assert np.abs(live - again).mean() <= 2 / 255
+    assert np.abs(live[12:20, 12:20] - again[12:20, 12:20]).mean() <= 2 / 255  # the decal's middle
