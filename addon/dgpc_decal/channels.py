@@ -45,6 +45,8 @@ def _changed(self, context):
     from . import decal_material
 
     obj = self.id_data
+    if self.kind == "LAYER" and not self.uv_layer:
+        return  # a record being made: the stamp chains it once it is placed
     if isinstance(obj, bpy.types.Object) and obj.type == "MESH" and self.kind == "LAYER":
         decal_material.restack(obj, obj.dgpc.decals)
     elif self.kind == "OBJECT" and self.decal_object is not None and self.decal_object.data.materials:
@@ -415,6 +417,9 @@ def operator_settings(op) -> dict:
     out = {}
     for key in CHANNEL_FIELDS:
         value = getattr(op, key)
+        default = getattr(ChannelOperatorProperties.__annotations__[key], "keywords", {}).get("default", "")
+        if (tuple(value) if hasattr(value, "__len__") and not isinstance(value, str) else value) == default:
+            continue  # as a new record has it: no update (each one re-chains the stack)
         if key.endswith("_image"):
             if value:
                 image = bpy.data.images.get(value)
