@@ -11,6 +11,7 @@ add_executable(dgpc_tests
   native/uv_test.cpp
   native/exp_map_test.cpp
   native/atan2_pair_test.cpp
+  native/resample_test.cpp
   native/nonconvex_shapes.cpp
   native/nonconvex_test.cpp
   native/sanitizer_findings_test.cpp
@@ -35,6 +36,7 @@ endif()
 
 if(DGPC_BUILD_CLI)
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:dgpc_cli>)
+  add_test(NAME cli_relax COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/relax_test.sh $<TARGET_FILE:dgpc_cli>)
 endif()
 
 if(DGPC_BUILD_PYTHON)

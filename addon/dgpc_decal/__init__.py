@@ -19,25 +19,28 @@ def register():
     global _classes
     import bpy
 
-    from . import bake, channels, place, stack_ops, ui
+    from . import bake, channels, place, relax_ops, stack_ops, ui
     from .ops import DGPC_OT_stamp_decal
     from .props import DGPC_Settings
     from .stack_props import DGPC_Decal, DGPC_ObjectDecals
 
     _classes = (DGPC_Settings, DGPC_Decal, DGPC_ObjectDecals, DGPC_OT_stamp_decal, *stack_ops.CLASSES,
-                place.DGPC_OT_place_decal, place.DGPC_OT_edit_decal, *bake.CLASSES, *ui.CLASSES, *channels.PANELS)
+                place.DGPC_OT_place_decal, place.DGPC_OT_edit_decal, *relax_ops.CLASSES, *bake.CLASSES, *ui.CLASSES,
+                *channels.PANELS)
     for cls in _classes:
         bpy.utils.register_class(cls)
     bpy.types.Scene.dgpc = bpy.props.PointerProperty(type=DGPC_Settings)
     bpy.types.Object.dgpc = bpy.props.PointerProperty(type=DGPC_ObjectDecals)
     ui.add_menus()
+    bpy.types.VIEW3D_MT_edit_mesh_vertices.append(relax_ops.draw_edit_menu)
 
 
 def unregister():
     import bpy
 
-    from . import stamping, ui
+    from . import relax_ops, stamping, ui
 
+    bpy.types.VIEW3D_MT_edit_mesh_vertices.remove(relax_ops.draw_edit_menu)
     ui.remove_menus()
     del bpy.types.Object.dgpc
     del bpy.types.Scene.dgpc
