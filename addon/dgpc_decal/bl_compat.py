@@ -147,3 +147,7 @@ def uniform_color_shader():
     import gpu
 
     return gpu.shader.from_builtin("2D_UNIFORM_COLOR" if VERSION < (3, 4, 0) else "UNIFORM_COLOR")
+
+
+# Principled BSDF inputs renamed in 4.0 (channels.py, bake.py).
+PRINCIPLED_EMISSION = "Emission" if VERSION < (4, 0, 0) else "Emission Color"
