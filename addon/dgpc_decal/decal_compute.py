@@ -109,12 +109,10 @@ def compute_patch(entry, source: dict, shape: DecalShape, with_sigma: bool = Tru
     decal_logic.square_to_rect(uv, shape.size, shape.aspect)
     offsets = entry.arrays.face_offsets
     face_sizes = offsets[decal["faces"] + 1] - offsets[decal["faces"]]  # the decal's faces only, not O(mesh)
-    lo, hi, reach = core.per_face_bounds(uv, face_sizes)
     # As in core.stamp: a folded face counts only near the rectangle (beyond a cut
     # locus its reversed UV polygon could wrap around the image).
-    near = reach <= 0.5 * (1.0 + shape.margin)
+    overlaps, near = core.face_flags(uv, face_sizes, 0.5 * (1.0 + shape.margin))
     folded = decal["folded"]
-    overlaps = (lo[:, 0] <= 1.0) & (lo[:, 1] <= 1.0) & (hi[:, 0] >= 0.0) & (hi[:, 1] >= 0.0)
     inside = overlaps & (~folded | near)
     keep = core.repeat_per_corner(inside, face_sizes)
     patch = Patch(faces=decal["faces"][inside], face_sizes=face_sizes[inside], corners=decal["corners"][keep],
