@@ -357,6 +357,9 @@ def describe_defects(defects: dict) -> str | None:
         "split_vertices": "bow-tie vertices",
         "flipped_faces": "flipped faces",
         "orientation_cuts": "non-orientable cuts",
+        "coincident_vertices": "coincident vertices",
+        "zero_length_edges": "zero-length edges",
+        "duplicate_faces": "duplicate faces",
     }
-    parts = [f"{count} {names[key]}" for key, count in defects.items() if count]
+    parts = [f"{count} {names.get(key, key)}" for key, count in defects.items() if count]
     return ("mesh has " + ", ".join(parts) + " (handled; the stamp is valid away from them)") if parts else None

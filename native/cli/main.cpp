@@ -72,6 +72,14 @@ void report_defects(const dgpc::MeshDefects& d) {
                  d.flipped_faces);
   if (d.orientation_cuts)
     std::fprintf(stderr, "warning: %d edges were cut where the surface is not orientable\n", d.orientation_cuts);
+  if (d.coincident_vertices)
+    std::fprintf(stderr, "warning: %d coincident_vertices (at the position of another vertex); --strict refuses them\n",
+                 d.coincident_vertices);
+  if (d.zero_length_edges)
+    std::fprintf(stderr, "warning: %d zero_length_edges (their two vertices coincide)\n", d.zero_length_edges);
+  if (d.duplicate_faces)
+    std::fprintf(stderr, "warning: %d duplicate_faces (the vertex cycle of another face) were dropped\n",
+                 d.duplicate_faces);
 }
 
 dgpc::Mesh load(const std::string& path, bool strict) {

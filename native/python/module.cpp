@@ -28,13 +28,10 @@ using namespace pybind11::literals;
 namespace {
 
 using dgpc::python::array_of;
-using dgpc::python::Doubles;
+using dgpc::python::to_index;
 using dgpc::python::to_indices;
-
-glm::dvec3 to_vec3(const Doubles& a, const char* name) {
-  if (a.size() != 3) throw dgpc::InvalidInput(std::string(name) + " must have 3 components");
-  return {a.data()[0], a.data()[1], a.data()[2]};
-}
+using dgpc::python::to_real;
+using dgpc::python::to_vec3;
 
 py::array_t<double> vec3_array(const glm::dvec3& v) {
   py::array_t<double> out(3);
@@ -51,23 +48,18 @@ dgpc::Mesh make_mesh(const py::object& positions_in, const py::object& face_offs
   return dgpc::Mesh(std::move(xyz), std::move(offsets), std::move(corners), dgpc::MeshOptions{strict});
 }
 
-dgpc::Source make_source(std::optional<long long> vertex_in, const py::object& edge_in, std::optional<long long> face_in,
-                         std::optional<Doubles> point) {
-  auto index = [](long long v, const char* name) {
-    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
-      throw dgpc::InvalidInput(std::string(name) + " = " + std::to_string(v) + " is out of range");
-    return static_cast<int>(v);
-  };
+dgpc::Source make_source(const py::object& vertex_in, const py::object& edge_in, const py::object& face_in,
+                         const py::object& point) {
   std::optional<int> vertex, face;
-  if (vertex_in) vertex = index(*vertex_in, "vertex");
-  if (face_in) face = index(*face_in, "face");
+  if (!vertex_in.is_none()) vertex = to_index(vertex_in, "vertex");
+  if (!face_in.is_none()) face = to_index(face_in, "face");
   std::optional<std::tuple<int, int, double>> edge;
   if (!edge_in.is_none()) {
-    const py::sequence seq = py::reinterpret_borrow<py::sequence>(edge_in);
-    if (!py::isinstance<py::sequence>(edge_in) || py::len(seq) != 3)
+    if (!py::isinstance<py::sequence>(edge_in) || py::isinstance<py::str>(edge_in) ||
+        py::len(py::reinterpret_borrow<py::sequence>(edge_in)) != 3)
       throw dgpc::InvalidInput("edge must be (a, b, t)");
-    edge = std::make_tuple(index(seq[0].cast<long long>(), "edge a"), index(seq[1].cast<long long>(), "edge b"),
-                           seq[2].cast<double>());
+    const py::sequence seq = py::reinterpret_borrow<py::sequence>(edge_in);
+    edge = std::make_tuple(to_index(seq[0], "edge a"), to_index(seq[1], "edge b"), to_real(seq[2], "edge t"));
   }
   // face= alongside vertex= or edge= is the optional hint of the face the point was picked on.
   if (vertex.has_value() + edge.has_value() != 1 && !(face && !vertex && !edge))
@@ -75,8 +67,8 @@ dgpc::Source make_source(std::optional<long long> vertex_in, const py::object& e
   const int hint = face.value_or(-1);
   if (vertex) return dgpc::Source::at_vertex(*vertex, hint);
   if (edge) return dgpc::Source::on_edge(std::get<0>(*edge), std::get<1>(*edge), std::get<2>(*edge), hint);
-  if (!point) throw dgpc::InvalidInput("a face source needs point=(x, y, z)");
-  return dgpc::Source::on_face(*face, to_vec3(*point, "point"));
+  if (point.is_none()) throw dgpc::InvalidInput("a face source needs point=(x, y, z)");
+  return dgpc::Source::on_face(*face, to_vec3(point, "point"));
 }
 
 py::dict source_dict(const dgpc::Source& s) {
@@ -107,15 +99,14 @@ using LockedGraph = Locked<dgpc::GraphDistanceSolver>;
 
 // One compute() for DGPC and ExpMap: same sources, options and result type.
 template <class Solver>
-dgpc::PolarCoordinates compute_polar(Locked<Solver>& locked, std::optional<long long> vertex, const py::object& edge,
-                                     std::optional<long long> face, std::optional<Doubles> point,
-                                     std::optional<Doubles> direction, double max_distance, double eps,
-                                     bool cover_faces) {
+dgpc::PolarCoordinates compute_polar(Locked<Solver>& locked, const py::object& vertex, const py::object& edge,
+                                     const py::object& face, const py::object& point, const py::object& direction,
+                                     const py::object& max_distance, const py::object& eps, bool cover_faces) {
   dgpc::GeodesicPolarOptions options;
-  options.max_distance = max_distance;
-  options.eps = eps;
+  options.max_distance = to_real(max_distance, "max_distance");
+  options.eps = to_real(eps, "eps");
   options.cover_faces = cover_faces;
-  if (direction) options.direction = to_vec3(*direction, "direction");
+  if (!direction.is_none()) options.direction = to_vec3(direction, "direction");
   const dgpc::Source source = make_source(vertex, edge, face, point);
   py::gil_scoped_release release;
   const std::lock_guard<std::mutex> lock(locked.mutex);  // the solver's scratch is not shareable
@@ -150,7 +141,8 @@ PYBIND11_MODULE(_dgpc, m) {
       .def(py::init(&make_mesh), "positions"_a, "face_offsets"_a, "face_vertices"_a, "strict"_a = false,
            R"(positions (n,3) float32 or float64; face_offsets (F+1,) and face_vertices (corners,)
 int32 or int64 in Blender's layout (loop_start + loop_total, loops.vertex_index).
-strict=True refuses tolerated defects (non-manifold edges, bow-ties, flipped faces).
+strict=True refuses tolerated defects (non-manifold edges, bow-ties, flipped faces, coincident
+vertices, duplicate faces).
 Raises ValueError naming the face or vertex at fault.)")
       .def_property_readonly("n_vertices", &dgpc::Mesh::n_vertices, "Number of vertices.")
       .def_property_readonly("n_faces", &dgpc::Mesh::n_faces, "Number of faces.")
@@ -159,10 +151,12 @@ Raises ValueError naming the face or vertex at fault.)")
           [](const dgpc::Mesh& mesh) {
             const dgpc::MeshDefects& d = mesh.defects();
             return py::dict("nonmanifold_edges"_a = d.nonmanifold_edges, "split_vertices"_a = d.split_vertices,
-                            "flipped_faces"_a = d.flipped_faces, "orientation_cuts"_a = d.orientation_cuts);
+                            "flipped_faces"_a = d.flipped_faces, "orientation_cuts"_a = d.orientation_cuts,
+                            "coincident_vertices"_a = d.coincident_vertices,
+                            "zero_length_edges"_a = d.zero_length_edges, "duplicate_faces"_a = d.duplicate_faces);
           },
           "Counts of the defects found and handled: dict of nonmanifold_edges, split_vertices, flipped_faces, "
-          "orientation_cuts.");
+          "orientation_cuts, coincident_vertices, zero_length_edges, duplicate_faces.");
 
   py::class_<dgpc::PolarCoordinates>(m, "PolarCoordinates", py::module_local(), "Sparse result of one query.")
       .def_property_readonly("vertices", [](const dgpc::PolarCoordinates& p) { return array_of(p.vertices); },
@@ -224,12 +218,12 @@ completion). Exact on planar meshes only. Raises ValueError on bad input.)");
       .def(py::init<const dgpc::Mesh&>(), "mesh"_a, py::keep_alive<1, 2>(), "Dijkstra solver over `mesh` (kept alive).")
       .def(
           "compute",
-          [](LockedGraph& locked, long long vertex, double max_distance) {
-            if (vertex < std::numeric_limits<int>::min() || vertex > std::numeric_limits<int>::max())
-              throw dgpc::InvalidInput("vertex = " + std::to_string(vertex) + " is out of range");
+          [](LockedGraph& locked, const py::object& vertex_in, const py::object& max_distance_in) {
+            const int vertex = to_index(vertex_in, "vertex");
+            const double max_distance = to_real(max_distance_in, "max_distance");
             py::gil_scoped_release release;
             const std::lock_guard<std::mutex> lock(locked.mutex);
-            return locked.solver.compute(static_cast<int>(vertex), max_distance);
+            return locked.solver.compute(vertex, max_distance);
           },
           "vertex"_a, "max_distance"_a = dgpc::kInfinity,
           R"(Shortest edge-path distances from vertex=K. Vertices beyond max_distance get values but are
@@ -238,7 +232,7 @@ vertex is out of range or max_distance <= 0.)");
 
   m.def(
       "nearest_surface_point",
-      [](const dgpc::Mesh& mesh, const Doubles& point, double snap_tolerance) {
+      [](const dgpc::Mesh& mesh, const py::object& point, double snap_tolerance) {
         const glm::dvec3 q = to_vec3(point, "point");
         dgpc::SurfacePoint s;
         {
@@ -260,7 +254,7 @@ and the base point there: kind 'vertex' (vertex), 'edge' (edge=(a, b, t)) or 'fa
            "mesh"_a, py::keep_alive<1, 2>(), "Builds the grid over `mesh` (kept alive). Raises ValueError if it has no faces.")
       .def(
           "nearest",
-          [](const dgpc::SurfaceLocator& locator, const Doubles& point, double snap_tolerance) {
+          [](const dgpc::SurfaceLocator& locator, const py::object& point, double snap_tolerance) {
             const glm::dvec3 q = to_vec3(point, "point");
             dgpc::SurfacePoint s;
             {
@@ -273,17 +267,18 @@ and the base point there: kind 'vertex' (vertex), 'edge' (edge=(a, b, t)) or 'fa
 
   m.def(
       "decal_right",
-      [](const Doubles& up, const Doubles& normal) {
+      [](const py::object& up, const py::object& normal) {
         return vec3_array(dgpc::decal_right(to_vec3(up, "up"), to_vec3(normal, "normal")));
       },
       "up"_a, "normal"_a, "The decal's right direction up x normal, normalised. Raises ValueError if parallel.");
 
   m.def(
       "decal_uv",
-      [](const dgpc::Mesh& mesh, const dgpc::PolarCoordinates& polar, double size, double rotation) {
+      [](const dgpc::Mesh& mesh, const dgpc::PolarCoordinates& polar, const py::object& size,
+         const py::object& rotation) {
         dgpc::DecalUV uv;
         dgpc::FaceDistortion d;
-        const dgpc::DecalOptions options{size, rotation};
+        const dgpc::DecalOptions options{to_real(size, "size"), to_real(rotation, "rotation")};
         {
           py::gil_scoped_release release;
           uv = dgpc::decal_uv(mesh, polar, options);

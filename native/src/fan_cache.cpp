@@ -17,20 +17,24 @@ void FanCache::build(int node, Entry& e) {
     auto onext = [&](int w) { return flip ? m.prev_corner(w) : m.next_corner(w); };
     if (m.face_size(f) == 3) {
       const int cn = onext(c), cp = onext(cn);
-      const glm::dvec3 a = m.position(m.corner_vertex(cn)) - p;
-      const glm::dvec3 b = m.position(m.corner_vertex(cp)) - p;
+      const glm::dvec3& pa = m.position(m.corner_vertex(cn));
+      const glm::dvec3& pb = m.position(m.corner_vertex(cp));
+      const glm::dvec3 a = pa - p, b = pb - p;
+      // The far edge from the positions, not as (b - p) - (a - p): far from p
+      // those differences have lost the low bits (cancellation).
       triangles_.push_back(FanTriangle{m.corner_node(cn), m.corner_node(cp), glm::length(a), glm::length(b),
-                                       glm::length(b - a), glm::length(glm::cross(a, b)), glm::dot(a, b)});
+                                       glm::length(pb - pa), glm::length(glm::cross(a, b)), glm::dot(a, b)});
       continue;
     }
     if (m.face_size(f) == 4) {
       const int ca = onext(c), cb = onext(ca), cc = onext(cb);
-      const glm::dvec3 a = m.position(m.corner_vertex(ca)) - p;
-      const glm::dvec3 b = m.position(m.corner_vertex(cb)) - p;
-      const glm::dvec3 d = m.position(m.corner_vertex(cc)) - p;
+      const glm::dvec3& pa = m.position(m.corner_vertex(ca));
+      const glm::dvec3& pb = m.position(m.corner_vertex(cb));
+      const glm::dvec3& pd = m.position(m.corner_vertex(cc));
+      const glm::dvec3 a = pa - p, b = pb - p, d = pd - p;
       quads_.push_back(FanQuad{m.corner_node(ca), m.corner_node(cb), m.corner_node(cc), glm::length(a),
-                               glm::length(b), glm::length(d), glm::length(b - a), glm::length(d - b),
-                               glm::length(d - a), glm::dot(a, b), glm::length(glm::cross(a, b)), glm::dot(d, b),
+                               glm::length(b), glm::length(d), glm::length(pb - pa), glm::length(pd - pb),
+                               glm::length(pd - pa), glm::dot(a, b), glm::length(glm::cross(a, b)), glm::dot(d, b),
                                glm::length(glm::cross(d, b)), glm::dot(a, d), glm::length(glm::cross(a, d))});
       continue;
     }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -32,6 +34,14 @@ double kahan_heron(double x, double y, double z) {
   if (q < 0.0) return -1.0;
   const double product = (a + (b + c)) * q * (c + (a - b)) * (a + (b - c));
   return product >= 0.0 ? std::sqrt(product) : -1.0;
+}
+
+// 2^e for -1022 <= e <= 1023, without a library call.
+double pow2(int e) {
+  const std::uint64_t bits = static_cast<std::uint64_t>(1023 + e) << 52;
+  double x;
+  std::memcpy(&x, &bits, sizeof x);
+  return x;
 }
 
 // theta wrapped into [0, 2*pi), for arguments within one turn of that range.
@@ -86,8 +96,15 @@ void GeodesicPolarSolver::accept(int i, double r, double theta, int pa, int pb) 
     fans_.prefetch_entry(i);  // newly reached: it will be popped soon
   }
   // Re-expand only on a real change of r; a same-parent refresh with equal r
-  // just takes the refreshed theta.
-  const bool changed = r < n.distance;
+  // just takes the refreshed theta. Work bound: after its m-th expansion a node
+  // is expanded again only if r drops by more than 2^(m-53) relative, so at most
+  // 54 times (53 = double's precision), whatever the updates do on degenerate
+  // input where they need not be consistent. Below m ~ 10 the threshold is far
+  // under eps; a node still waiting in the heap just takes the lower key.
+  const double before = n.distance;
+  const int m = n.expansions;
+  const bool changed = m < 53 ? r < before * (1.0 - pow2(m - 53)) || (r < before && heap_.contains(i))
+                              : r < before && heap_.contains(i);
   n.distance = r;
   n.angle = theta;
   n.parent_a = pa;
@@ -214,6 +231,7 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
   while (!heap_.empty()) {
     const int j = heap_.pop();
     ++popped_;
+    ++nodes_[j].expansions;
     // Large meshes make this loop wait on memory: the next pop's fan starts
     // loading while this one is worked on, and this fan's node loads are issued
     // at once.
@@ -268,7 +286,8 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
           const int k = side > 0 ? next : prev;
           if (k == i) continue;
           const glm::dvec3 e = mesh_.node_position(k) - pj;
-          const Geometry g{l_ij, glm::length(d - e), glm::length(e), glm::dot(d, e), glm::length(glm::cross(d, e))};
+          const Geometry g{l_ij, glm::length(mesh_.node_position(i) - mesh_.node_position(k)), glm::length(e),
+                           glm::dot(d, e), glm::length(glm::cross(d, e))};  // |i - k| without cancellation
           relax(i, j, nj, k, side, g, eps, frozen_source);
         }
       }
@@ -299,9 +318,12 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
   result.vertices.resize(order.size());
   result.distance.resize(order.size());
   result.angle.resize(order.size());
+  // The documented bound r >= |x - s| holds for every geodesic; rounding on
+  // degenerate input (cancellation, needles) could otherwise undercut it.
+  const glm::dvec3 s = detail::source_position(mesh_, map.resolved);
   for (size_t k = 0; k < order.size(); ++k) {
     const auto [vertex, node] = order[k];
-    const double r = nodes_[node].distance;
+    const double r = std::max(nodes_[node].distance, glm::length(mesh_.position(vertex) - s));
     double theta = map.mirror ? detail::wrap_angle(-nodes_[node].angle) : nodes_[node].angle;
     if (node == map.frozen_source) theta = 0.0;
     if (!std::isfinite(r) || !std::isfinite(theta))

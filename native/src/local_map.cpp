@@ -41,7 +41,9 @@ double signed_angle(const dvec3& a, const dvec3& b, const dvec3& n) {
 
 // Tangential part of `d` about unit normal `n`, normalised.
 // \throws InvalidInput if `d` is (nearly) parallel to `n`.
-dvec3 tangent_direction(const dvec3& d, const dvec3& n) {
+dvec3 tangent_direction(const dvec3& d_in, const dvec3& n) {
+  // Scaled by its largest component first, so that no length overflows (or underflows).
+  const dvec3 d = d_in / std::max({std::abs(d_in.x), std::abs(d_in.y), std::abs(d_in.z)});
   const dvec3 t = d - glm::dot(d, n) * n;
   const double len = glm::length(t);
   if (!(len > kParallelTolerance * glm::length(d)))
@@ -75,6 +77,87 @@ int vertex_node(const Mesh& mesh, int v, int face_hint) {
   return v;
 }
 
+// One sector of the source's fan: a face, the run of its corners at the source's
+// position (one corner, unless an edge there has zero length), and the face's
+// corners just after and just before the run in internal orientation.
+struct Sector {
+  int run;        // first corner of the run, in internal order
+  int run_size;
+  int first, last;
+};
+
+// The corner at c's vertex in the face across the edge between corners c and d
+// (adjacent in their face), or -1 on a boundary or cut.
+int across_edge(const Mesh& mesh, int c, int d) {
+  const int t = mesh.edge_twin(mesh.next_corner(c) == d ? c : d);
+  if (t < 0) return -1;
+  return mesh.corner_vertex(t) == mesh.corner_vertex(c) ? t : mesh.next_corner(t);
+}
+
+// The sectors around node `node` at position s. Normally one per fan corner. A
+// zero-length edge at the source joins its coincident neighbour's faces into the
+// walk, as the one point they are: a run of coincident corners counts as one
+// corner, and the walk crosses from face to face through the run's outer edges.
+std::vector<Sector> source_sectors(const Mesh& mesh, int node, const dvec3& s, bool& closed) {
+  const int* fan = mesh.node_corners_begin(node);
+  const int m = mesh.node_degree(node);
+  closed = !mesh.node_is_boundary(node);
+  auto at_source = [&](int c) { return mesh.position(mesh.corner_vertex(c)) == s; };
+  std::vector<Sector> sectors;
+  bool degenerate = false;
+  for (int t = 0; t < m; ++t) {
+    sectors.push_back({fan[t], 1, oriented_next(mesh, fan[t]), oriented_prev(mesh, fan[t])});
+    degenerate = degenerate || at_source(sectors.back().first) || at_source(sectors.back().last);
+  }
+  if (!degenerate) return sectors;
+
+  auto sector_of = [&](int c) {
+    Sector q{c, 1, c, c};
+    const int size = mesh.face_size(mesh.corner_face(c));
+    while (q.run_size < size && at_source(oriented_prev(mesh, q.run))) q.run = oriented_prev(mesh, q.run), ++q.run_size;
+    q.last = oriented_prev(mesh, q.run);
+    int end = c;
+    while (q.run_size < size && at_source(oriented_next(mesh, end))) end = oriented_next(mesh, end), ++q.run_size;
+    q.first = oriented_next(mesh, end);
+    return q;
+  };
+  auto run_end = [&](const Sector& q) {
+    int e = q.run;
+    for (int k = 1; k < q.run_size; ++k) e = oriented_next(mesh, e);
+    return e;
+  };
+  const int limit = 4 * mesh.n_corners() + 4;  // only corrupt adjacency could loop longer
+  // Rewind clockwise (across the edge from the run's end to `first`) to the start of an open walk.
+  Sector start = sector_of(fan[0]);
+  const int origin = start.run;
+  closed = false;
+  for (int steps = 0; steps < limit; ++steps) {
+    const int c = across_edge(mesh, run_end(start), start.first);
+    if (c < 0) break;
+    const Sector q = sector_of(c);
+    if (q.run == origin) {
+      closed = true;
+      break;
+    }
+    start = q;
+  }
+  sectors.assign(1, start);
+  for (int steps = 0; steps < limit; ++steps) {
+    const Sector& q = sectors.back();
+    if (q.run_size >= mesh.face_size(mesh.corner_face(q.run))) break;
+    const int c = across_edge(mesh, q.run, q.last);
+    if (c < 0) break;
+    const Sector next = sector_of(c);
+    if (next.run == start.run) break;
+    sectors.push_back(next);
+  }
+  // A face entirely at the source has no angle: drop it.
+  sectors.erase(std::remove_if(sectors.begin(), sectors.end(),
+                               [&](const Sector& q) { return q.run_size >= mesh.face_size(mesh.corner_face(q.run)); }),
+                sectors.end());
+  return sectors;
+}
+
 LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options, int face_hint = -1) {
   LocalMap map;
   const int node = vertex_node(mesh, v, face_hint);
@@ -82,9 +165,11 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
   map.frozen_source = node;
   map.seeds.push_back({node, 0.0, 0.0});
   const dvec3 s = mesh.position(v);
-  const int* fan = mesh.node_corners_begin(node);
-  const int m = mesh.node_degree(node);
-  if (m == 0) return map;  // isolated vertex: only the source itself is reached
+  if (mesh.node_degree(node) == 0) return map;  // isolated vertex: only the source itself is reached
+  bool closed = true;
+  const std::vector<Sector> sectors = source_sectors(mesh, node, s, closed);
+  const int m = static_cast<int>(sectors.size());
+  if (m == 0) return map;  // every face at the source has zero size
 
   // Corner angles and normals of the fan's faces, in internal orientation.
   std::vector<double> corner_angle(m);
@@ -92,15 +177,13 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
   double angle_sum = 0.0;
   dvec3 vertex_normal(0.0);
   for (int t = 0; t < m; ++t) {
-    const int c = fan[t];
-    face_unit_normal[t] = safe_normalize(mesh.face_normal(mesh.corner_face(c)));
-    const dvec3 a = mesh.position(mesh.corner_vertex(oriented_next(mesh, c))) - s;
-    const dvec3 b = mesh.position(mesh.corner_vertex(oriented_prev(mesh, c))) - s;
+    face_unit_normal[t] = safe_normalize(mesh.face_normal(mesh.corner_face(sectors[t].run)));
+    const dvec3 a = mesh.position(mesh.corner_vertex(sectors[t].first)) - s;
+    const dvec3 b = mesh.position(mesh.corner_vertex(sectors[t].last)) - s;
     corner_angle[t] = wrap_angle(signed_angle(a, b, face_unit_normal[t]));
     angle_sum += corner_angle[t];
     vertex_normal += corner_angle[t] * face_unit_normal[t];
   }
-  const bool closed = !mesh.node_is_boundary(node);
   double scale = 1.0;
   if (angle_sum > 0.0 && (closed || angle_sum > kTwoPi)) scale = kTwoPi / angle_sum;
 
@@ -109,14 +192,14 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
   for (int t = 0; t < m; ++t) sector_start[t + 1] = sector_start[t] + scale * corner_angle[t];
 
   for (int t = 0; t < m; ++t) {
-    const int c = fan[t];
-    const dvec3 a = mesh.position(mesh.corner_vertex(oriented_next(mesh, c))) - s;
-    const int face_size = mesh.face_size(mesh.corner_face(c));
-    int w = oriented_next(mesh, c);
-    for (int step = 1; step < face_size; ++step, w = oriented_next(mesh, w)) {
+    const Sector& q = sectors[t];
+    const dvec3 a = mesh.position(mesh.corner_vertex(q.first)) - s;
+    const int count = mesh.face_size(mesh.corner_face(q.run)) - q.run_size;  // corners outside the run
+    int w = q.first;
+    for (int step = 1; step <= count; ++step, w = oriented_next(mesh, w)) {
       const dvec3 p = mesh.position(mesh.corner_vertex(w)) - s;
       double fraction = 0.0;
-      if (step == face_size - 1) {
+      if (step == count) {
         fraction = 1.0;
       } else if (step > 1 && corner_angle[t] > 0.0) {
         // Inner polygon vertex: its share of the corner angle, in the face's plane.
@@ -125,15 +208,36 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
       map.seeds.push_back({mesh.corner_node(w), glm::length(p),
                            sector_start[t] + scale * corner_angle[t] * fraction});
     }
+    // Coincident corners of the run (zero-length edges) sit at the source itself.
+    int r = q.run;
+    for (int k = 0; k < q.run_size; ++k, r = oriented_next(mesh, r))
+      if (mesh.corner_node(r) != node) map.seeds.push_back({mesh.corner_node(r), 0.0, sector_start[t]});
   }
 
   // Base direction. The default is the vertex after v in v's lowest-index face
   // (of this fan), in the caller's order; that face also fixes the caller's orientation.
-  const int ref_corner = *std::find_if(mesh.vertex_corners_begin(v), mesh.vertex_corners_end(v),
-                                       [&](int c) { return mesh.corner_node(c) == node; });
+  // With a zero-length edge there, the first face of that order whose sector
+  // exists, its first vertex after v (and the run) in the caller's order.
+  auto sector_with = [&](int c) {
+    for (int t = 0; t < m; ++t) {
+      int r = sectors[t].run;
+      for (int k = 0; k < sectors[t].run_size; ++k, r = oriented_next(mesh, r))
+        if (r == c) return t;
+    }
+    return -1;
+  };
+  int ref_corner = -1, ref_sector = -1;
+  for (const int* it = mesh.vertex_corners_begin(v); it < mesh.vertex_corners_end(v) && ref_sector < 0; ++it)
+    if (mesh.corner_node(*it) == node) {
+      ref_corner = *it;
+      ref_sector = sector_with(*it);
+    }
+  if (ref_sector < 0) {  // v's own faces all have zero size here: the walk's first sector
+    ref_sector = 0;
+    ref_corner = sectors[0].run;
+  }
   const bool ref_flipped = mesh.is_flipped(mesh.corner_face(ref_corner));
   map.mirror = ref_flipped;
-  const int ref_sector = static_cast<int>(std::find(fan, fan + m, ref_corner) - fan);
   const dvec3 normal = glm::length(vertex_normal) > 0.0 ? glm::normalize(vertex_normal) : dvec3(0, 0, 1);
 
   double theta0 = 0.0;
@@ -141,7 +245,8 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
   if (!options.direction) {
     // In internal order the caller's "next" is the sector's end when the face is flipped.
     theta0 = ref_flipped ? sector_start[ref_sector + 1] : sector_start[ref_sector];
-    const dvec3 ref = mesh.position(mesh.corner_vertex(mesh.next_corner(ref_corner))) - s;
+    const int ref_next = ref_flipped ? sectors[ref_sector].last : sectors[ref_sector].first;
+    const dvec3 ref = mesh.position(mesh.corner_vertex(ref_next)) - s;
     const dvec3 t = ref - glm::dot(ref, normal) * normal;
     e1 = glm::length(t) > 0.0 ? glm::normalize(t) : any_perpendicular(normal);
   } else {
@@ -151,12 +256,12 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
     // angle interpolates within the sector (or boundary gap) that contains it.
     std::vector<double> ray_psi, ray_theta;
     for (int t = 0; t < m; ++t) {
-      const dvec3 a = mesh.position(mesh.corner_vertex(oriented_next(mesh, fan[t]))) - s;
+      const dvec3 a = mesh.position(mesh.corner_vertex(sectors[t].first)) - s;
       ray_psi.push_back(std::atan2(glm::dot(a, e2), glm::dot(a, e1)));
       ray_theta.push_back(sector_start[t]);
     }
     if (!closed) {
-      const dvec3 a = mesh.position(mesh.corner_vertex(oriented_prev(mesh, fan[m - 1]))) - s;
+      const dvec3 a = mesh.position(mesh.corner_vertex(sectors[m - 1].last)) - s;
       ray_psi.push_back(std::atan2(glm::dot(a, e2), glm::dot(a, e1)));
       ray_theta.push_back(sector_start[m]);
     }
@@ -205,7 +310,7 @@ LocalMap edge_map(const Mesh& mesh, int a, int b, double t, const GeodesicPolarO
     throw InvalidInput("edge source (" + std::to_string(a) + ", " + std::to_string(b) +
                        ") names a vertex out of range for " + std::to_string(n) + " vertices");
   if (!(t >= 0.0 && t <= 1.0))
-    throw InvalidInput("edge source parameter t = " + std::to_string(t) + " is outside [0, 1]");
+    throw InvalidInput("edge source parameter t = " + number_text(t) + " is outside [0, 1]");
   const std::vector<int> reps = edge_corners(mesh, a, b);
   if (a == b || reps.empty())
     throw InvalidInput("vertices " + std::to_string(a) + " and " + std::to_string(b) + " share no edge");
@@ -310,6 +415,18 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
 
 }  // namespace
 
+glm::dvec3 source_position(const Mesh& mesh, const Source& source) {
+  switch (source.kind) {
+    case Source::Kind::Vertex:
+      return mesh.position(source.vertex);
+    case Source::Kind::Edge:
+      return (1.0 - source.t) * mesh.position(source.edge_a) + source.t * mesh.position(source.edge_b);
+    case Source::Kind::Face:
+      break;
+  }
+  return source.point;
+}
+
 double wrap_angle(double theta) {
   double w = std::fmod(theta, kTwoPi);
   if (w < 0.0) w += kTwoPi;
@@ -317,15 +434,17 @@ double wrap_angle(double theta) {
 }
 
 void validate_options(const GeodesicPolarOptions& options) {
-  if (!(options.eps >= 0.0) || !std::isfinite(options.eps))
-    throw InvalidInput("eps must be finite and >= 0, got " + std::to_string(options.eps));
+  // eps is a relative improvement: beyond 1e-3 the propagation stops early
+  // (1 + eps overflows at 1e308). The add-on's bound too.
+  if (!(options.eps >= 0.0 && options.eps <= 1e-3))
+    throw InvalidInput("eps must be finite and >= 0, at most 1e-3; got " + number_text(options.eps));
   if (!(options.max_distance > 0.0))
-    throw InvalidInput("max_distance must be > 0, got " + std::to_string(options.max_distance));
+    throw InvalidInput("max_distance must be > 0, got " + number_text(options.max_distance));
   if (!(options.snap_tolerance >= 0.0 && options.snap_tolerance < 0.5))
-    throw InvalidInput("snap_tolerance must be in [0, 0.5), got " + std::to_string(options.snap_tolerance));
+    throw InvalidInput("snap_tolerance must be in [0, 0.5), got " + number_text(options.snap_tolerance));
   if (options.direction) {
     const glm::dvec3& d = *options.direction;
-    if (!(std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z)) || glm::length(d) == 0.0)
+    if (!(std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z)) || (d.x == 0.0 && d.y == 0.0 && d.z == 0.0))
       throw InvalidInput("direction must be a finite, non-zero vector");
   }
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <utility>
@@ -43,9 +45,12 @@ Mesh::Mesh(std::vector<glm::dvec3> positions, std::vector<int> face_offsets,
       face_vertices_(std::move(face_vertices)) {
   validate_input();
   build_corner_tables();
+  find_coincident_vertices(options);
+  find_duplicate_faces(options);
   match_edges(options);
   orient_pieces(options);
   build_fans(options);
+  attach_duplicates();
   measure_nodes();
 }
 
@@ -144,11 +149,14 @@ void Mesh::match_edges(const MeshOptions& options) {
   for (int v = 0; v < n_vertices(); ++v) {
     auto* b = items.data() + offsets[v];
     auto* e = items.data() + offsets[v + 1];
+    if (!duplicate_of_.empty())  // dropped duplicate faces join no edge
+      e = std::remove_if(b, e, [&](int c) { return duplicate_of_[corner_face_[c]] >= 0; });
     std::sort(b, e, [&](int x, int y) { return hi(x) < hi(y) || (hi(x) == hi(y) && x < y); });
     for (auto* g = b; g < e;) {
       auto* h = g + 1;
       while (h < e && hi(*h) == hi(*g)) ++h;
       const long count = h - g;
+      if (positions_[v] == positions_[hi(*g)]) ++defects_.zero_length_edges;  // strict refused them as coincident
       if (count == 2) {
         edge_twin_[g[0]] = g[1];
         edge_twin_[g[1]] = g[0];
@@ -281,6 +289,7 @@ void Mesh::build_fans(const MeshOptions& options) {
     for (const int* it = vb; it < ve; ++it) {
       const int c0 = *it;
       if (corner_node_[c0] >= 0) continue;
+      if (!duplicate_of_.empty() && duplicate_of_[corner_face_[c0]] >= 0) continue;  // see attach_duplicates
       // Rewind clockwise to the start of an open fan, or detect a closed one.
       int start = c0;
       bool open = false;
@@ -339,6 +348,109 @@ void Mesh::build_fans(const MeshOptions& options) {
 }  // namespace dgpc
 
 namespace dgpc {
+
+// === Coincident vertices: vertices of faces at exactly the position of a
+// lower-index one, found by hashing the coordinates' bits (-0 taken as +0).
+void Mesh::find_coincident_vertices(const MeshOptions& options) {
+  const int n = n_vertices();
+  auto used = [&](int v) { return vertex_corner_offsets_[v + 1] > vertex_corner_offsets_[v]; };
+  auto bits = [](double x) {
+    std::uint64_t b;
+    x += 0.0;  // -0.0 + 0.0 = +0.0
+    std::memcpy(&b, &x, sizeof b);
+    return b;
+  };
+  size_t size = 16;
+  while (size < 2 * static_cast<size_t>(n)) size *= 2;
+  std::vector<int> table(size, -1);
+  for (int v = 0; v < n; ++v) {
+    if (!used(v)) continue;
+    const glm::dvec3& p = positions_[v];
+    std::uint64_t h = bits(p.x) * 0x9E3779B97F4A7C15ull;
+    h = (h ^ bits(p.y)) * 0xC2B2AE3D27D4EB4Full;
+    h = (h ^ bits(p.z)) * 0x165667B19E3779F9ull;
+    for (size_t at = (h ^ (h >> 29)) & (size - 1);; at = (at + 1) & (size - 1)) {
+      if (table[at] < 0) {
+        table[at] = v;
+        break;
+      }
+      if (positions_[table[at]] == p) {
+        if (options.strict)
+          throw InvalidInput("vertices " + std::to_string(table[at]) + " and " + std::to_string(v) +
+                             " coincide (same position)");
+        ++defects_.coincident_vertices;
+        break;
+      }
+    }
+  }
+}
+
+// === Duplicate faces: the same vertex cycle as a lower-index face, in either
+// direction. Faces are bucketed by their lowest vertex and compared as cycles
+// read from it, towards its lower neighbour.
+void Mesh::find_duplicate_faces(const MeshOptions& options) {
+  const int nf = n_faces();
+  std::vector<int> start(nf);
+  std::vector<signed char> dir(nf);
+  for (int f = 0; f < nf; ++f) {
+    const int b = face_offsets_[f], size = face_offsets_[f + 1] - b;
+    int s = 0;
+    for (int k = 1; k < size; ++k)
+      if (face_vertices_[b + k] < face_vertices_[b + s]) s = k;
+    start[f] = s;
+    dir[f] = face_vertices_[b + (s + 1) % size] < face_vertices_[b + (s + size - 1) % size] ? 1 : -1;
+  }
+  auto at = [&](int f, int k) {
+    const int b = face_offsets_[f], size = face_offsets_[f + 1] - b;
+    return face_vertices_[b + ((start[f] + dir[f] * k) % size + size) % size];
+  };
+  auto less = [&](int f, int g) {
+    const int sf = face_size(f), sg = face_size(g);
+    if (sf != sg) return sf < sg;
+    for (int k = 0; k < sf; ++k)
+      if (at(f, k) != at(g, k)) return at(f, k) < at(g, k);
+    return f < g;
+  };
+  std::vector<int> offsets, items;
+  bucket(nf, n_vertices(), [&](int f) { return at(f, 0); }, offsets, items);
+  for (int v = 0; v < n_vertices(); ++v) {
+    int* b = items.data() + offsets[v];
+    int* e = items.data() + offsets[v + 1];
+    if (e - b < 2) continue;
+    std::sort(b, e, less);
+    for (int* g = b + 1; g < e; ++g) {
+      const int kept = duplicate_of(g[-1]) >= 0 ? duplicate_of(g[-1]) : g[-1];
+      bool same = face_size(kept) == face_size(*g);
+      for (int k = 0; same && k < face_size(*g); ++k) same = at(kept, k) == at(*g, k);
+      if (!same) continue;
+      if (options.strict)
+        throw InvalidInput("face " + std::to_string(*g) + " duplicates face " + std::to_string(kept) +
+                           " (same vertices)");
+      if (duplicate_of_.empty()) duplicate_of_.assign(nf, -1);
+      duplicate_of_[*g] = kept;
+      ++defects_.duplicate_faces;
+    }
+  }
+}
+
+// Dropped duplicates: their corners take the kept copy's nodes, and their
+// orientation is the kept copy's (reversed if they run the other way).
+void Mesh::attach_duplicates() {
+  if (duplicate_of_.empty()) return;
+  for (int f = 0; f < n_faces(); ++f) {
+    const int kept = duplicate_of_[f];
+    if (kept < 0) continue;
+    for (int c = face_begin(f); c < face_end(f); ++c)
+      for (int k = face_begin(kept); k < face_end(kept); ++k)
+        if (face_vertices_[k] == face_vertices_[c]) corner_node_[c] = corner_node_[k];
+    // Same direction iff the successor of the first corner is the same vertex in both.
+    const int v0 = face_vertices_[face_begin(f)], v1 = face_vertices_[face_begin(f) + 1];
+    int k0 = face_begin(kept);
+    while (face_vertices_[k0] != v0) ++k0;
+    const bool reversed = face_vertices_[next_corner(k0)] != v1;
+    flipped_[f] = static_cast<std::uint8_t>(flipped_[kept] ^ reversed);
+  }
+}
 
 // === Per-node data the propagation reads directly: the longest face edge.
 void Mesh::measure_nodes() {

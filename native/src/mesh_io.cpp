@@ -3,14 +3,12 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <system_error>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
-
-#define TINYOBJLOADER_USE_DOUBLE
-#define TINYOBJLOADER_IMPLEMENTATION
-#include <tiny_obj_loader.h>
+#include <system_error>
 
 #include "dgpc/errors.h"
 
@@ -25,82 +23,113 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-// tinyobjloader's number parser can be one unit in the last place off, so the
-// `v` records are read again with the correctly rounded std::from_chars. The
-// structure (faces, groups, negative indices) stays tinyobjloader's, but it drops
-// faces of fewer than 3 vertices silently, which would renumber every later face:
-// those are refused here, naming the line.
-void reread_coordinates(const std::string& path, std::vector<glm::dvec3>& positions) {
-  std::ifstream in(path, std::ios::binary);
-  std::vector<glm::dvec3> exact;
-  exact.reserve(positions.size());
-  std::string line;
-  int line_no = 0, face = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const char* p = line.data();
-    const char* end = p + line.size();
-    while (p < end && (*p == ' ' || *p == '\t')) ++p;
-    if (end - p >= 1 && p[0] == 'f' && (end - p == 1 || p[1] == ' ' || p[1] == '\t')) {
-      std::istringstream tokens(std::string(p + 1, end));
-      std::string token;
-      int count = 0;
-      while (tokens >> token && token[0] != '#') ++count;
-      if (count < 3)
-        throw InvalidInput(path + ":" + std::to_string(line_no) + ": face " + std::to_string(face) + " has " +
-                           std::to_string(count) + " vertices; a face needs at least 3");
-      ++face;
-      continue;
-    }
-    if (end - p < 2 || p[0] != 'v' || (p[1] != ' ' && p[1] != '\t')) continue;
-    ++p;
-    glm::dvec3 xyz(0.0);
-    for (int k = 0; k < 3; ++k) {
-      while (p < end && (*p == ' ' || *p == '\t')) ++p;
-      if (p < end && *p == '+') ++p;
-      const auto parsed = std::from_chars(p, end, xyz[k]);
-      if (parsed.ec != std::errc()) return;  // unusual syntax: keep tinyobjloader's values
-      p = parsed.ptr;
-    }
-    exact.push_back(xyz);
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+// The whitespace-separated tokens of [p, end) up to a '#' comment.
+class Tokens {
+ public:
+  Tokens(const char* p, const char* end) : p_(p), end_(end) {}
+  bool next(const char*& b, const char*& e) {
+    while (p_ < end_ && is_space(*p_)) ++p_;
+    if (p_ == end_ || *p_ == '#') return false;
+    b = p_;
+    while (p_ < end_ && !is_space(*p_) && *p_ != '#') ++p_;
+    e = p_;
+    return true;
   }
-  if (exact.size() == positions.size()) positions = std::move(exact);
+
+ private:
+  const char* p_;
+  const char* end_;
+};
+
+// A whole token as a double, correctly rounded (std::from_chars); a leading '+' is allowed.
+std::errc parse_double(const char* b, const char* e, double& x) {
+  if (b < e && *b == '+') {
+    ++b;
+    if (b < e && *b == '-') return std::errc::invalid_argument;
+  }
+  const auto r = std::from_chars(b, e, x);
+  return r.ec == std::errc() && r.ptr != e ? std::errc::invalid_argument : r.ec;
 }
 
-// === OBJ through Debian's tinyobjloader, in double precision, untriangulated.
+// === OBJ: `v` and `f` records, read strictly by our own reader. `f` corners may
+// be `v`, `v/vt`, `v//vn` or `v/vt/vn`; indices are 1-based or negative (relative
+// to the vertices read so far). `vt`, `vn`, groups, materials, lines and other
+// records are ignored. Anything malformed is refused naming the line: a vertex
+// with fewer than 3 coordinates or a non-numeric one, a face with fewer than 3
+// corners, an index of 0, before the first vertex or beyond 32 bits (one past the
+// last vertex is left to Mesh, which names the face). Faces of any size
+// are kept whole.
 MeshArrays read_obj(const std::string& path) {
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = false;
-  config.vertex_color = false;
-  config.mtl_search_path = "";
-  tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(path, config)) {
-    std::string why = reader.Error();
-    while (!why.empty() && (why.back() == '\n' || why.back() == '\r')) why.pop_back();
-    std::replace(why.begin(), why.end(), '\n', ' ');
-    throw InvalidInput(path + ": " + (why.empty() ? "cannot read OBJ" : why));
-  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidInput(path + ": cannot open file");
   MeshArrays mesh;
-  const auto& v = reader.GetAttrib().vertices;
-  mesh.positions.resize(v.size() / 3);
-  for (size_t i = 0; i < mesh.positions.size(); ++i) mesh.positions[i] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
-  reread_coordinates(path, mesh.positions);
   mesh.face_offsets.push_back(0);
-  for (const auto& shape : reader.GetShapes()) {
-    size_t corner = 0;
-    for (const auto count : shape.mesh.num_face_vertices) {
-      for (unsigned k = 0; k < count; ++k) mesh.face_vertices.push_back(shape.mesh.indices[corner + k].vertex_index);
-      corner += count;
+  int face = 0;
+  std::string line;
+  long line_no = 0;
+  auto fail = [&](const std::string& what) { throw InvalidInput(path + ":" + std::to_string(line_no) + ": " + what); };
+  auto quote = [](const char* b, const char* e) { return "'" + std::string(b, e) + "'"; };
+  while (std::getline(in, line)) {
+    ++line_no;
+    Tokens tokens(line.data(), line.data() + line.size());
+    const char *b, *e;
+    if (!tokens.next(b, e)) continue;
+    const std::string keyword(b, e);
+    if (keyword == "v") {
+      glm::dvec3 xyz(0.0);
+      int count = 0;
+      while (tokens.next(b, e)) {
+        double x = 0.0;
+        const std::errc ec = parse_double(b, e, x);
+        if (ec == std::errc::result_out_of_range) fail("vertex coordinate " + quote(b, e) + " is out of range");
+        if (ec != std::errc()) fail("vertex coordinate " + quote(b, e) + " is not a number");
+        if (count < 3) xyz[count] = x;
+        ++count;  // a 4th (w) or 4th-6th (colour) column is allowed and ignored
+      }
+      if (count < 3)
+        fail("vertex " + std::to_string(mesh.positions.size()) + " has " + std::to_string(count) +
+             " coordinates; expected x y z");
+      mesh.positions.push_back(xyz);
+    } else if (keyword == "f") {
+      const size_t begin = mesh.face_vertices.size();
+      while (tokens.next(b, e)) {
+        const char* slash = std::find(b, e, '/');
+        const char* p = b;
+        if (p < slash && *p == '+') ++p;
+        long long index = 0;
+        const auto r = std::from_chars(p, slash, index);
+        if (p == slash || r.ptr != slash || (r.ec != std::errc() && r.ec != std::errc::result_out_of_range))
+          fail("face " + std::to_string(face) + " has corner " + quote(b, e) + ", not a vertex index");
+        const long long defined = static_cast<long long>(mesh.positions.size());
+        if (r.ec == std::errc::result_out_of_range || index > std::numeric_limits<int>::max() ||
+            index < -defined || index == 0)
+          fail("face " + std::to_string(face) + " has vertex index " + std::string(b, slash) +
+               (index == 0 ? " (OBJ indices start at 1)" : index < 0 ? ", before the first vertex" : ", beyond 32 bits"));
+        mesh.face_vertices.push_back(static_cast<int>(index > 0 ? index - 1 : defined + index));
+      }
+      const size_t count = mesh.face_vertices.size() - begin;
+      if (count < 3)
+        fail("face " + std::to_string(face) + " has " + std::to_string(count) + " vertices; a face needs at least 3");
+      if (mesh.face_vertices.size() > static_cast<size_t>(std::numeric_limits<int>::max()))
+        fail("more than 2^31 - 1 face corners");
       mesh.face_offsets.push_back(static_cast<int>(mesh.face_vertices.size()));
+      ++face;
     }
   }
+  if (in.bad()) throw InvalidInput(path + ": read error");
+  // Positive indices past the last vertex are left to Mesh, which names the face.
   return mesh;
 }
 
 // === OFF: header, counts, vertices, faces; '#' comments and extra columns ignored.
 MeshArrays read_off(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidInput(path + ": cannot open file");
+  in.seekg(0, std::ios::end);
+  const long long file_size = static_cast<long long>(in.tellg());
+  in.seekg(0, std::ios::beg);
   int line_no = 0;
   std::string line;
   std::istringstream tokens;
@@ -132,6 +161,12 @@ MeshArrays read_off(const std::string& path) {
   if (!(tokens >> nf)) fail("expected vertex and face counts");
   tokens >> ne;
   if (nv < 0 || nf < 0 || nv > 1'000'000'000 || nf > 1'000'000'000) fail("invalid vertex or face count");
+  // Before allocating: a vertex takes at least 6 bytes ("0 0 0\n") and a face at
+  // least 8 ("3 0 1 2\n"), so the counts cannot exceed what the file can hold.
+  const long long rest = file_size - static_cast<long long>(in.tellg());
+  if (6LL * nv + 8LL * nf > rest + 1)
+    fail("the header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+         " faces, more than the remaining " + std::to_string(rest) + " bytes of the file can hold");
 
   MeshArrays mesh;
   mesh.positions.resize(nv);
@@ -149,9 +184,13 @@ MeshArrays read_off(const std::string& path) {
     for (long c = 0; c < k; ++c) {
       long index = 0;
       if (!(tokens >> index)) fail("face " + std::to_string(f) + " lists fewer than " + std::to_string(k) + " vertices");
-      if (index < -1 || index > 2'000'000'000) fail("face " + std::to_string(f) + " has vertex index " + std::to_string(index));
+      if (index < 0 || index >= nv)
+        fail("face " + std::to_string(f) + " has vertex index " + std::to_string(index) + ", out of range for " +
+             std::to_string(nv) + " vertices");
       mesh.face_vertices.push_back(static_cast<int>(index));
     }
+    if (mesh.face_vertices.size() > static_cast<size_t>(std::numeric_limits<int>::max()))
+      fail("more than 2^31 - 1 face corners");
     mesh.face_offsets.push_back(static_cast<int>(mesh.face_vertices.size()));
   }
   return mesh;

@@ -100,8 +100,12 @@ void vertex_box(const Mesh& mesh, int f, glm::dvec3& lo, glm::dvec3& hi) {
 void check_query(const glm::dvec3& query, double snap_tolerance) {
   if (!(std::isfinite(query.x) && std::isfinite(query.y) && std::isfinite(query.z)))
     throw InvalidInput("query point is not finite");
+  // The bound on mesh coordinates (Mesh): squared distances and the products of
+  // the closest-point tests stay finite within it.
+  if (std::max({std::abs(query.x), std::abs(query.y), std::abs(query.z)}) > 1e60)
+    throw InvalidInput("query point has a coordinate beyond 1e60, the bound for mesh coordinates");
   if (!(snap_tolerance >= 0.0 && snap_tolerance < 0.5))
-    throw InvalidInput("snap_tolerance must be in [0, 0.5), got " + std::to_string(snap_tolerance));
+    throw InvalidInput("snap_tolerance must be in [0, 0.5), got " + number_text(snap_tolerance));
 }
 
 SurfacePoint finish(const Mesh& mesh, SurfacePoint best, double best2, double snap_tolerance) {
@@ -133,6 +137,7 @@ SurfacePoint nearest_surface_point(const Mesh& mesh, const glm::dvec3& query, do
       nearest_vertex = v;
     }
   }
+  if (nearest_vertex < 0) throw InvalidInput("the mesh has no faces with finite distances to the query");
   SurfacePoint best;
   best.face = std::numeric_limits<int>::max();
   double best2 = std::numeric_limits<double>::infinity();

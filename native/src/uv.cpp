@@ -10,7 +10,21 @@
 
 namespace dgpc {
 
-glm::dvec3 decal_right(const glm::dvec3& up, const glm::dvec3& normal) {
+namespace {
+
+// v scaled by its largest component (zero stays zero), so that products neither overflow nor underflow.
+glm::dvec3 unit_max(const glm::dvec3& v) {
+  const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  return m > 0.0 ? v / m : v;
+}
+
+}  // namespace
+
+glm::dvec3 decal_right(const glm::dvec3& up_in, const glm::dvec3& normal_in) {
+  for (const glm::dvec3* v : {&up_in, &normal_in})
+    if (!(std::isfinite(v->x) && std::isfinite(v->y) && std::isfinite(v->z)))
+      throw InvalidInput("up and normal must be finite");
+  const glm::dvec3 up = unit_max(up_in), normal = unit_max(normal_in);
   const glm::dvec3 right = glm::cross(up, normal);
   const double len = glm::length(right);
   if (!(len > 1e-9 * glm::length(up) * glm::length(normal)))
@@ -20,7 +34,7 @@ glm::dvec3 decal_right(const glm::dvec3& up, const glm::dvec3& normal) {
 
 DecalUV decal_uv(const Mesh& mesh, const PolarCoordinates& polar, const DecalOptions& options) {
   if (!(options.size > 0.0) || !std::isfinite(options.size))
-    throw InvalidInput("decal size must be finite and > 0, got " + std::to_string(options.size));
+    throw InvalidInput("decal size must be finite and > 0, got " + number_text(options.size));
   if (!std::isfinite(options.rotation)) throw InvalidInput("decal rotation must be finite");
   const auto& vs = polar.vertices;
   if (polar.distance.size() != vs.size() || polar.angle.size() != vs.size())
@@ -58,12 +72,16 @@ DecalUV decal_uv(const Mesh& mesh, const PolarCoordinates& polar, const DecalOpt
       }
   }
   std::sort(out.faces.begin(), out.faces.end());
-  // Each reached vertex's uv once; its corners copy it.
-  const double scale = 1.0 / options.size;
+  // Each reached vertex's uv once; its corners copy it. Divided by the size (not
+  // multiplied by its reciprocal, which overflows first).
   std::vector<glm::dvec2> vertex_uv(vs.size());
   for (size_t k = 0; k < vs.size(); ++k) {
     const double a = polar.angle[k] - options.rotation;
-    vertex_uv[k] = {0.5 + polar.distance[k] * std::cos(a) * scale, 0.5 + polar.distance[k] * std::sin(a) * scale};
+    vertex_uv[k] = {0.5 + polar.distance[k] * std::cos(a) / options.size,
+                    0.5 + polar.distance[k] * std::sin(a) / options.size};
+    if (!(std::isfinite(vertex_uv[k].x) && std::isfinite(vertex_uv[k].y)))
+      throw InvalidInput("decal size " + number_text(options.size) + " is too small: the uv of vertex " +
+                         std::to_string(vs[k]) + " overflows");
   }
   std::vector<int> covered;
   covered.reserve(out.faces.size());
@@ -87,19 +105,21 @@ FaceDistortion face_distortion(const Mesh& mesh, const DecalUV& uv, const PolarC
   out.sigma.reserve(uv.faces.size());
   out.folded.reserve(uv.faces.size());
   size_t k = 0;  // uv.corners runs through the faces in order
-  const double world_per_uv = options.size * options.size;
   for (const int f : uv.faces) {
     const int n = mesh.face_size(f);
-    double area_uv = 0.0;  // shoelace, in the caller's corner order
+    // Shoelace in the caller's corner order, in world units: corners about the
+    // decal's centre times the size, so that neither the uv range nor size^2
+    // under- or overflows, and the centre's 0.5 does not cancel digits.
+    double area_uv = 0.0;
     for (int t = 0; t < n; ++t) {
-      const glm::dvec2& a = uv.uv[k + t];
-      const glm::dvec2& b = uv.uv[k + (t + 1) % n];
+      const glm::dvec2 a = (uv.uv[k + t] - 0.5) * options.size;
+      const glm::dvec2 b = (uv.uv[k + (t + 1) % n] - 0.5) * options.size;
       area_uv += 0.5 * (a.x * b.y - a.y * b.x);
     }
     k += n;
     // Orient like theta: positive when the face runs counter-clockwise in the polar map.
     const double orient = (mesh.is_flipped(f) ? -1.0 : 1.0) * (polar.mirrored ? -1.0 : 1.0);
-    area_uv *= orient * world_per_uv;
+    area_uv *= orient;
     const double area_3d = 0.5 * glm::length(mesh.face_normal(f));
     const bool folded = !(area_uv > 0.0);
     out.folded.push_back(folded);

@@ -44,8 +44,8 @@ TEST(MeshIo, OffWithCommentsAndColors) {
 TEST(MeshIo, ErrorsNameTheFileAndLine) {
   expect_invalid([] { read_mesh("/nonexistent/mesh.obj"); }, "/nonexistent/mesh.obj: cannot open file");
   expect_invalid([] { read_mesh(write_temp("mesh.ply", "ply\n")); }, "unknown mesh format '.ply'");
-  expect_invalid([] { read_mesh(write_temp("bad.off", "OFF\n3 1 0\n0 0 0\n1 0\n")); }, "bad.off:4: expected three coordinates for vertex 1");
-  expect_invalid([] { read_mesh(write_temp("short.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n")); },
+  expect_invalid([] { read_mesh(write_temp("bad.off", "OFF\n3 1 0\n0 0 0\n1 0    \n0 1 0\n3 0 1 2\n")); }, "bad.off:4: expected three coordinates for vertex 1");
+  expect_invalid([] { read_mesh(write_temp("short.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1    \n")); },
                  "face 0 lists fewer than 3 vertices");
   expect_invalid([] { read_mesh(write_temp("head.off", "PLY\n")); }, "missing OFF header");
   expect_invalid([] { read_mesh(write_temp("line.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2\n")); },

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -12,5 +13,13 @@ class InvalidInput : public std::invalid_argument {
  public:
   explicit InvalidInput(const std::string& what) : std::invalid_argument(what) {}
 };
+
+/// A number for an error message: shortest %g form that round-trips enough to
+/// name it (std::to_string prints 1e-160 as 0.000000).
+inline std::string number_text(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
 
 }  // namespace dgpc

@@ -82,6 +82,7 @@ class GeodesicPolarSolver {
     int parent_a = -1;          // node(s) the current value came from; parent_b = -1 for Dijkstra
     int parent_b = -1;
     std::int32_t state = 0;     // 0 untouched, 1 reached, 2 seeded (frozen); not a char: those alias all
+    std::int32_t expansions = 0;  // times popped; bounds its re-expansions (see accept)
   };
   struct Geometry;              // one edge update's lengths and scaled coordinates
 

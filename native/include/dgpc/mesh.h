@@ -20,9 +20,13 @@ struct MeshDefects {
   int split_vertices = 0;     // vertices whose faces form several fans (bow-ties); split per fan
   int flipped_faces = 0;      // faces whose orientation disagreed with their neighbours
   int orientation_cuts = 0;   // edges cut because their piece is not orientable
+  int coincident_vertices = 0;  // vertices (of faces) at exactly the position of a lower-index one
+  int zero_length_edges = 0;    // edges whose two vertices coincide
+  int duplicate_faces = 0;      // faces with the vertex cycle of a lower-index face (either direction); dropped
 
   bool any() const {
-    return nonmanifold_edges + split_vertices + flipped_faces + orientation_cuts > 0;
+    return nonmanifold_edges + split_vertices + flipped_faces + orientation_cuts + coincident_vertices +
+               zero_length_edges + duplicate_faces > 0;
   }
 };
 
@@ -42,6 +46,11 @@ struct MeshDefects {
 /// Orientation is made consistent per connected piece; `is_flipped(f)` tells
 /// whether face f runs against its piece's internal orientation. The piece takes
 /// the orientation of its lowest-index face.
+///
+/// An exact duplicate of a face (the same vertex cycle, in either direction) is
+/// dropped from the adjacency: only the lowest-index copy joins edges and fans,
+/// so the copies do not cut each other's edges. The dropped face keeps its index
+/// and corners (as a face source, in UVs), its corners on the kept copy's nodes.
 ///
 /// \throws InvalidInput naming the face or vertex for: offsets that are not a
 ///   valid CSR layout, a face with fewer than 3 vertices, a vertex index out of
@@ -100,6 +109,8 @@ class Mesh {
   bool node_is_boundary(int node) const { return node_boundary_[node] != 0; }
 
   const MeshDefects& defects() const { return defects_; }
+  /// The kept copy of face f if f is a dropped duplicate, else -1.
+  int duplicate_of(int f) const { return duplicate_of_.empty() ? -1 : duplicate_of_[f]; }
 
   /// Newell normal of face f, unnormalised, in the internal orientation
   /// (its length is twice the area for planar faces).
@@ -108,6 +119,9 @@ class Mesh {
  private:
   void validate_input() const;
   void build_corner_tables();
+  void find_coincident_vertices(const MeshOptions& options);
+  void find_duplicate_faces(const MeshOptions& options);
+  void attach_duplicates();
   void match_edges(const MeshOptions& options);
   void orient_pieces(const MeshOptions& options);
   void build_fans(const MeshOptions& options);
@@ -129,6 +143,7 @@ class Mesh {
   std::vector<int> node_corners_;
   std::vector<std::uint8_t> node_boundary_;
   std::vector<double> node_max_edge_;
+  std::vector<int> duplicate_of_;  // per face, the kept copy or -1; empty when there are no duplicates
 
   MeshDefects defects_;
 };

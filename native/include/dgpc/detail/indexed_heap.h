@@ -27,6 +27,8 @@ class IndexedHeap {
     sift_up(at);
   }
 
+  bool contains(int node) const { return slot_[node] >= 0; }
+
   /// Remove and return the node with the smallest key.
   int pop() {
     const int top = entries_[0].node;
