@@ -44,13 +44,13 @@ ExpMapSolver::ExpMapSolver(const Mesh& mesh)
 glm::dvec3 ExpMapSolver::normal(int node) {
   if (has_normal_[node]) return normals_[node];
   const Mesh& m = mesh_;
-  const glm::dvec3& p = m.node_position(node);
+  const glm::dvec3& p = m.internal_node_position(node);
   glm::dvec3 sum(0.0);
   for (const int* it = m.node_corners_begin(node); it < m.node_corners_end(node); ++it) {
     const int c = *it;
-    const glm::dvec3 a = m.position(m.corner_vertex(m.next_corner(c))) - p;
-    const glm::dvec3 b = m.position(m.corner_vertex(m.prev_corner(c))) - p;
-    const glm::dvec3 n = m.face_normal(m.corner_face(c));
+    const glm::dvec3 a = m.internal_position(m.corner_vertex(m.next_corner(c))) - p;
+    const glm::dvec3 b = m.internal_position(m.corner_vertex(m.prev_corner(c))) - p;
+    const glm::dvec3 n = m.internal_face_normal(m.corner_face(c));
     const double len = glm::length(n);
     if (len > 0.0) sum += std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b)) * (n / len);
   }
@@ -94,7 +94,7 @@ PolarCoordinates ExpMapSolver::compute(const Source& source, const GeodesicPolar
     ++popped;
     if (!heap_.empty()) fans_.prefetch(heap_.top());  // as the DGPC solver does
     const detail::FanCache::Span fan = fans_.get(q);
-    const glm::dvec3& pq = mesh_.node_position(q);
+    const glm::dvec3& pq = mesh_.internal_node_position(q);
     if (nq.parent != -2) {
       // Upwind average over processed neighbours, weighted by inverse distance.
       // q's frame is the source frame rotated by the minimal rotation taking the
@@ -104,22 +104,28 @@ PolarCoordinates ExpMapSolver::compute(const Source& source, const GeodesicPolar
       nq.t1 = e1;
       nq.t2 = e2;
       transport(nq.t1, nq.t2, n0, normal(q));
-      glm::dvec2 sum(0.0);
+      glm::dvec2 sum(0.0), same(0.0);
       double weights = 0.0;
+      int n_same = 0;
       auto offer = [&](int r) {
         const NodeState& nr = nodes_[r];
         if (nr.state != kDone) return;
-        const glm::dvec3 d = pq - mesh_.node_position(r);
+        const glm::dvec3 d = pq - mesh_.internal_node_position(r);
         const double len = glm::length(d);
-        const double w = len > 0.0 ? 1.0 / len : 1e300;
+        if (!(len > 0.0)) {  // a coincident neighbour: its estimate is q's (an infinite weight)
+          same += nr.u;
+          ++n_same;
+          return;
+        }
+        const double w = 1.0 / len;
         sum += w * (nr.u + glm::dvec2(glm::dot(d, nr.t1), glm::dot(d, nr.t2)));
         weights += w;
       };
       detail::for_each_edge(mesh_, q, fan, [&](int r, double) { offer(r); });
-      nq.u = weights > 0.0 ? sum / weights : nodes_[nq.parent].u;
+      nq.u = n_same > 0 ? same / static_cast<double>(n_same) : weights > 0.0 ? sum / weights : nodes_[nq.parent].u;
     }
     nq.state = kDone;
-    if (!(nq.key < options.max_distance)) continue;  // beyond the radius: a value, no expansion
+    if (!(nq.key < options.max_distance * mesh_.scale())) continue;  // beyond the radius: a value, no expansion
     auto relax = [&](int r, double len) {
       NodeState& nr = nodes_[r];
       if (nr.state == kDone) return;
@@ -143,7 +149,7 @@ PolarCoordinates ExpMapSolver::compute(const Source& source, const GeodesicPolar
                                                      [&](int node) { return glm::length(nodes_[node].u); });
   for (const auto& [vertex, node] : order) {
     const glm::dvec2 u = nodes_[node].u;
-    const double r = glm::length(u);
+    const double r = glm::length(u) / mesh_.scale();  // internal units to the caller's
     double theta = node == map.frozen_source || !(r > 0.0) ? 0.0 : detail::wrap_angle(std::atan2(u.y, u.x));
     if (map.mirror) theta = detail::wrap_angle(-theta);
     if (!std::isfinite(r) || !std::isfinite(theta))

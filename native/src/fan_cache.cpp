@@ -9,7 +9,7 @@ void FanCache::build(int node, Entry& e) {
   e.tri_begin = static_cast<int>(triangles_.size());
   e.quad_begin = static_cast<int>(quads_.size());
   e.poly_begin = static_cast<int>(polygons_.size());
-  const glm::dvec3& p = m.node_position(node);
+  const glm::dvec3& p = m.internal_node_position(node);
   for (const int* it = m.node_corners_begin(node); it < m.node_corners_end(node); ++it) {
     const int c = *it;
     const int f = m.corner_face(c);
@@ -17,8 +17,8 @@ void FanCache::build(int node, Entry& e) {
     auto onext = [&](int w) { return flip ? m.prev_corner(w) : m.next_corner(w); };
     if (m.face_size(f) == 3) {
       const int cn = onext(c), cp = onext(cn);
-      const glm::dvec3& pa = m.position(m.corner_vertex(cn));
-      const glm::dvec3& pb = m.position(m.corner_vertex(cp));
+      const glm::dvec3& pa = m.internal_position(m.corner_vertex(cn));
+      const glm::dvec3& pb = m.internal_position(m.corner_vertex(cp));
       const glm::dvec3 a = pa - p, b = pb - p;
       // The far edge from the positions, not as (b - p) - (a - p): far from p
       // those differences have lost the low bits (cancellation).
@@ -28,9 +28,9 @@ void FanCache::build(int node, Entry& e) {
     }
     if (m.face_size(f) == 4) {
       const int ca = onext(c), cb = onext(ca), cc = onext(cb);
-      const glm::dvec3& pa = m.position(m.corner_vertex(ca));
-      const glm::dvec3& pb = m.position(m.corner_vertex(cb));
-      const glm::dvec3& pd = m.position(m.corner_vertex(cc));
+      const glm::dvec3& pa = m.internal_position(m.corner_vertex(ca));
+      const glm::dvec3& pb = m.internal_position(m.corner_vertex(cb));
+      const glm::dvec3& pd = m.internal_position(m.corner_vertex(cc));
       const glm::dvec3 a = pa - p, b = pb - p, d = pd - p;
       quads_.push_back(FanQuad{m.corner_node(ca), m.corner_node(cb), m.corner_node(cc), glm::length(a),
                                glm::length(b), glm::length(d), glm::length(pb - pa), glm::length(pd - pb),

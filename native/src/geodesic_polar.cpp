@@ -85,7 +85,7 @@ void GeodesicPolarSolver::seed(int node, double r, double theta) {
 double GeodesicPolarSolver::expand_limit(int node) const {
   // Covering: a face reaching into the radius has its vertices within one edge of
   // it, and their updates come from neighbours within one more edge.
-  return cover_faces_ ? max_distance_ + 2.0 * mesh_.node_max_edge(node) : max_distance_;
+  return cover_faces_ ? max_distance_ + 2.0 * mesh_.scale() * mesh_.node_max_edge(node) : max_distance_;
 }
 
 void GeodesicPolarSolver::accept(int i, double r, double theta, int pa, int pb) {
@@ -272,7 +272,7 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
       if (q->c != pa && q->c != pb)
         relax(q->c, j, nj, q->a, +1, Geometry{q->l_c, q->l_ac, q->l_a, q->dot_ac, q->cross_ac}, eps, frozen_source);
     }
-    const glm::dvec3& pj = mesh_.node_position(j);
+    const glm::dvec3& pj = mesh_.internal_node_position(j);
     for (const int* r = fan.poly_begin; r < fan.poly_end; r += 1 + *r) {
       const int m = *r;
       const int* others = r + 1;
@@ -280,13 +280,13 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
       for (int q = 0; q < m; ++q) {
         const int i = others[q];
         if (i == pa || i == pb) continue;
-        const glm::dvec3 d = mesh_.node_position(i) - pj;
+        const glm::dvec3 d = mesh_.internal_node_position(i) - pj;
         const double l_ij = glm::length(d);
         for (const int side : {+1, -1}) {
           const int k = side > 0 ? next : prev;
           if (k == i) continue;
-          const glm::dvec3 e = mesh_.node_position(k) - pj;
-          const Geometry g{l_ij, glm::length(mesh_.node_position(i) - mesh_.node_position(k)), glm::length(e),
+          const glm::dvec3 e = mesh_.internal_node_position(k) - pj;
+          const Geometry g{l_ij, glm::length(mesh_.internal_node_position(i) - mesh_.internal_node_position(k)), glm::length(e),
                            glm::dot(d, e), glm::length(glm::cross(d, e))};  // |i - k| without cancellation
           relax(i, j, nj, k, side, g, eps, frozen_source);
         }
@@ -299,7 +299,7 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
   detail::validate_options(options);
 
   reset();
-  max_distance_ = options.max_distance;
+  max_distance_ = options.max_distance * mesh_.scale();  // internal units, like every distance below
   cover_faces_ = options.cover_faces;
   const detail::LocalMap map = detail::build_local_map(mesh_, source, options);
   for (const detail::Seed& s : map.seeds) seed(s.node, s.r, s.theta);
@@ -320,10 +320,12 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
   result.angle.resize(order.size());
   // The documented bound r >= |x - s| holds for every geodesic; rounding on
   // degenerate input (cancellation, needles) could otherwise undercut it.
+  // Internal units until here, the caller's from here.
   const glm::dvec3 s = detail::source_position(mesh_, map.resolved);
   for (size_t k = 0; k < order.size(); ++k) {
     const auto [vertex, node] = order[k];
-    const double r = std::max(nodes_[node].distance, glm::length(mesh_.position(vertex) - s));
+    const double r =
+        std::max(nodes_[node].distance, glm::length(mesh_.internal_position(vertex) - s)) / mesh_.scale();
     double theta = map.mirror ? detail::wrap_angle(-nodes_[node].angle) : nodes_[node].angle;
     if (node == map.frozen_source) theta = 0.0;
     if (!std::isfinite(r) || !std::isfinite(theta))

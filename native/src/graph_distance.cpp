@@ -20,6 +20,7 @@ GraphDistances GraphDistanceSolver::compute(int source_vertex, double max_distan
     throw InvalidInput("source vertex " + std::to_string(source_vertex) + " is out of range for " +
                        std::to_string(mesh_.n_vertices()) + " vertices");
   if (!(max_distance > 0.0)) throw InvalidInput("max_distance must be > 0");
+  const double limit = max_distance * mesh_.scale();  // fan lengths are in internal units
   for (const int node : touched_) distance_[node] = kInfinity;
   touched_.clear();
   heap_.clear();
@@ -39,7 +40,7 @@ GraphDistances GraphDistanceSolver::compute(int source_vertex, double max_distan
       if (candidate < distance_[i]) {
         if (distance_[i] == kInfinity) touched_.push_back(i);
         distance_[i] = candidate;
-        if (candidate < max_distance) heap_.push_or_decrease(i, candidate);
+        if (candidate < limit) heap_.push_or_decrease(i, candidate);
       }
     });
   }
@@ -49,7 +50,7 @@ GraphDistances GraphDistanceSolver::compute(int source_vertex, double max_distan
   result.distance.reserve(order.size());
   for (const auto& [vertex, node] : order) {
     result.vertices.push_back(vertex);
-    result.distance.push_back(distance_[node]);
+    result.distance.push_back(distance_[node] / m.scale());
   }
   return result;
 }

@@ -102,7 +102,7 @@ std::vector<Sector> source_sectors(const Mesh& mesh, int node, const dvec3& s, b
   const int* fan = mesh.node_corners_begin(node);
   const int m = mesh.node_degree(node);
   closed = !mesh.node_is_boundary(node);
-  auto at_source = [&](int c) { return mesh.position(mesh.corner_vertex(c)) == s; };
+  auto at_source = [&](int c) { return mesh.internal_position(mesh.corner_vertex(c)) == s; };
   std::vector<Sector> sectors;
   bool degenerate = false;
   for (int t = 0; t < m; ++t) {
@@ -164,7 +164,7 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
   map.resolved = Source::at_vertex(v, face_hint);
   map.frozen_source = node;
   map.seeds.push_back({node, 0.0, 0.0});
-  const dvec3 s = mesh.position(v);
+  const dvec3 s = mesh.internal_position(v);
   if (mesh.node_degree(node) == 0) return map;  // isolated vertex: only the source itself is reached
   bool closed = true;
   const std::vector<Sector> sectors = source_sectors(mesh, node, s, closed);
@@ -177,9 +177,9 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
   double angle_sum = 0.0;
   dvec3 vertex_normal(0.0);
   for (int t = 0; t < m; ++t) {
-    face_unit_normal[t] = safe_normalize(mesh.face_normal(mesh.corner_face(sectors[t].run)));
-    const dvec3 a = mesh.position(mesh.corner_vertex(sectors[t].first)) - s;
-    const dvec3 b = mesh.position(mesh.corner_vertex(sectors[t].last)) - s;
+    face_unit_normal[t] = safe_normalize(mesh.internal_face_normal(mesh.corner_face(sectors[t].run)));
+    const dvec3 a = mesh.internal_position(mesh.corner_vertex(sectors[t].first)) - s;
+    const dvec3 b = mesh.internal_position(mesh.corner_vertex(sectors[t].last)) - s;
     corner_angle[t] = wrap_angle(signed_angle(a, b, face_unit_normal[t]));
     angle_sum += corner_angle[t];
     vertex_normal += corner_angle[t] * face_unit_normal[t];
@@ -193,11 +193,11 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
 
   for (int t = 0; t < m; ++t) {
     const Sector& q = sectors[t];
-    const dvec3 a = mesh.position(mesh.corner_vertex(q.first)) - s;
+    const dvec3 a = mesh.internal_position(mesh.corner_vertex(q.first)) - s;
     const int count = mesh.face_size(mesh.corner_face(q.run)) - q.run_size;  // corners outside the run
     int w = q.first;
     for (int step = 1; step <= count; ++step, w = oriented_next(mesh, w)) {
-      const dvec3 p = mesh.position(mesh.corner_vertex(w)) - s;
+      const dvec3 p = mesh.internal_position(mesh.corner_vertex(w)) - s;
       double fraction = 0.0;
       if (step == count) {
         fraction = 1.0;
@@ -246,7 +246,7 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
     // In internal order the caller's "next" is the sector's end when the face is flipped.
     theta0 = ref_flipped ? sector_start[ref_sector + 1] : sector_start[ref_sector];
     const int ref_next = ref_flipped ? sectors[ref_sector].last : sectors[ref_sector].first;
-    const dvec3 ref = mesh.position(mesh.corner_vertex(ref_next)) - s;
+    const dvec3 ref = mesh.internal_position(mesh.corner_vertex(ref_next)) - s;
     const dvec3 t = ref - glm::dot(ref, normal) * normal;
     e1 = glm::length(t) > 0.0 ? glm::normalize(t) : any_perpendicular(normal);
   } else {
@@ -256,12 +256,12 @@ LocalMap vertex_map(const Mesh& mesh, int v, const GeodesicPolarOptions& options
     // angle interpolates within the sector (or boundary gap) that contains it.
     std::vector<double> ray_psi, ray_theta;
     for (int t = 0; t < m; ++t) {
-      const dvec3 a = mesh.position(mesh.corner_vertex(sectors[t].first)) - s;
+      const dvec3 a = mesh.internal_position(mesh.corner_vertex(sectors[t].first)) - s;
       ray_psi.push_back(std::atan2(glm::dot(a, e2), glm::dot(a, e1)));
       ray_theta.push_back(sector_start[t]);
     }
     if (!closed) {
-      const dvec3 a = mesh.position(mesh.corner_vertex(sectors[m - 1].last)) - s;
+      const dvec3 a = mesh.internal_position(mesh.corner_vertex(sectors[m - 1].last)) - s;
       ray_psi.push_back(std::atan2(glm::dot(a, e2), glm::dot(a, e1)));
       ray_theta.push_back(sector_start[m]);
     }
@@ -317,7 +317,7 @@ LocalMap edge_map(const Mesh& mesh, int a, int b, double t, const GeodesicPolarO
   if (t <= options.snap_tolerance) return vertex_map(mesh, a, options, face_hint);
   if (t >= 1.0 - options.snap_tolerance) return vertex_map(mesh, b, options, face_hint);
 
-  const dvec3 pa = mesh.position(a), pb = mesh.position(b);
+  const dvec3 pa = mesh.internal_position(a), pb = mesh.internal_position(b);
   const double length = glm::length(pb - pa);
   if (!(length > 0.0)) return vertex_map(mesh, a, options, face_hint);  // coincident endpoints: a vertex
 
@@ -334,14 +334,14 @@ LocalMap edge_map(const Mesh& mesh, int a, int b, double t, const GeodesicPolarO
   dvec3 first_side(0.0);
   for (const int rep : hinge) {
     const int f = mesh.corner_face(rep);
-    const dvec3 nf = safe_normalize(mesh.face_normal(f));
+    const dvec3 nf = safe_normalize(mesh.internal_face_normal(f));
     normal += nf;
     // With e2 = n x e1, the face that runs a->b internally lies at +y, its twin at -y.
     dvec3 e2 = safe_normalize(glm::cross(nf, e1));
     if (glm::length(e2) == 0.0) e2 = first_side == dvec3(0.0) ? any_perpendicular(e1) : -first_side;
     if (first_side == dvec3(0.0)) first_side = e2;
     for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c) {
-      const dvec3 d = mesh.position(mesh.corner_vertex(c)) - pa;
+      const dvec3 d = mesh.internal_position(mesh.corner_vertex(c)) - pa;
       const double x = glm::dot(d, e1) - t * length, y = glm::dot(d, e2);
       map.seeds.push_back({mesh.corner_node(c), std::hypot(x, y), wrap_angle(std::atan2(y, x))});
     }
@@ -359,19 +359,20 @@ LocalMap edge_map(const Mesh& mesh, int a, int b, double t, const GeodesicPolarO
 }
 
 // === Face source: the face mapped isometrically (best-fit plane for non-planar polygons).
-LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPolarOptions& options) {
+LocalMap face_map(const Mesh& mesh, int f, const dvec3& point_in, const GeodesicPolarOptions& options) {
   if (f < 0 || f >= mesh.n_faces())
     throw InvalidInput("face source " + std::to_string(f) + " is out of range for " +
                        std::to_string(mesh.n_faces()) + " faces");
-  if (!(std::isfinite(point.x) && std::isfinite(point.y) && std::isfinite(point.z)))
+  if (!(std::isfinite(point_in.x) && std::isfinite(point_in.y) && std::isfinite(point_in.z)))
     throw InvalidInput("face source point is not finite");
+  const dvec3 point = point_in * mesh.scale();  // internal units (exact: a power of two)
   const int begin = mesh.face_begin(f), size = mesh.face_size(f);
-  auto pos = [&](int k) { return mesh.position(mesh.corner_vertex(begin + k)); };
+  auto pos = [&](int k) { return mesh.internal_position(mesh.corner_vertex(begin + k)); };
   const dvec3 o = pos(0);
 
   double diameter = 0.0;
   for (int k = 0; k < size; ++k) diameter = std::max(diameter, glm::length(pos(k) - o));
-  const PolygonFrame plane = polygon_frame(mesh, f);
+  const PolygonFrame plane = polygon_frame(mesh, f, true);
   if (plane.degenerate() || diameter == 0.0) {
     // Zero-area face: no plane to map into. The nearest vertex is the only sound base point.
     int best = 0;
@@ -384,19 +385,19 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
   for (int k = 0; k < size; ++k) planarity = std::max(planarity, std::abs(glm::dot(pos(k) - o, normal)));
   const double height = std::abs(glm::dot(point - o, normal));
   if (height > planarity + kOffFaceTolerance * diameter)
-    throw InvalidInput("face source point is " + std::to_string(height) + " away from the plane of face " +
+    throw InvalidInput("face source point is " + number_text(height / mesh.scale()) + " away from the plane of face " +
                        std::to_string(f));
   const glm::dvec2 p = plane.flat(point);
 
   // Snap to a vertex, then to an edge, within a tolerance relative to the local edge length.
-  const Source snapped = snap_face_point(mesh, f, plane.lift(p), options.snap_tolerance);
+  const Source snapped = snap_face_point(mesh, f, plane.lift(p) / mesh.scale(), options.snap_tolerance);
   if (snapped.kind == Source::Kind::Vertex) return vertex_map(mesh, snapped.vertex, options, f);
   if (snapped.kind == Source::Kind::Edge) return edge_map(mesh, snapped.edge_a, snapped.edge_b, snapped.t, options, f);
   if (!polygon_contains(size, [&](int k) { return plane.flat(pos(k)); }, p))
     throw InvalidInput("face source point lies outside face " + std::to_string(f));
 
   LocalMap map;
-  map.resolved = Source::on_face(f, plane.lift(p));
+  map.resolved = Source::on_face(f, plane.lift(p) / mesh.scale());
   for (int k = 0; k < size; ++k) {
     const glm::dvec2 q = plane.flat(pos(k));
     const double x = q.x - p.x, y = q.y - p.y;
@@ -418,13 +419,13 @@ LocalMap face_map(const Mesh& mesh, int f, const dvec3& point, const GeodesicPol
 glm::dvec3 source_position(const Mesh& mesh, const Source& source) {
   switch (source.kind) {
     case Source::Kind::Vertex:
-      return mesh.position(source.vertex);
+      return mesh.internal_position(source.vertex);
     case Source::Kind::Edge:
-      return (1.0 - source.t) * mesh.position(source.edge_a) + source.t * mesh.position(source.edge_b);
+      return (1.0 - source.t) * mesh.internal_position(source.edge_a) + source.t * mesh.internal_position(source.edge_b);
     case Source::Kind::Face:
       break;
   }
-  return source.point;
+  return source.point * mesh.scale();
 }
 
 double wrap_angle(double theta) {

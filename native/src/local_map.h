@@ -28,7 +28,7 @@ struct LocalMap {
 /// \throws InvalidInput as documented on GeodesicPolarSolver::compute.
 LocalMap build_local_map(const Mesh& mesh, const Source& source, const GeodesicPolarOptions& options);
 
-/// The 3D point of a (resolved) source.
+/// The 3D point of a (resolved) source, in the mesh's internal units.
 glm::dvec3 source_position(const Mesh& mesh, const Source& source);
 
 /// theta wrapped into [0, 2*pi).

@@ -44,6 +44,7 @@ Mesh::Mesh(std::vector<glm::dvec3> positions, std::vector<int> face_offsets,
       face_offsets_(std::move(face_offsets)),
       face_vertices_(std::move(face_vertices)) {
   validate_input();
+  choose_scale();
   build_corner_tables();
   find_coincident_vertices(options);
   find_duplicate_faces(options);
@@ -54,17 +55,43 @@ Mesh::Mesh(std::vector<glm::dvec3> positions, std::vector<int> face_offsets,
   measure_nodes();
 }
 
-glm::dvec3 Mesh::face_normal(int f) const {
+namespace {
+
+// Newell's method about the first vertex keeps the sums well conditioned.
+glm::dvec3 newell(const std::vector<glm::dvec3>& positions, const std::vector<int>& face_vertices, int b, int e) {
   glm::dvec3 n(0.0);
-  const int b = face_begin(f), e = face_end(f);
-  // Newell's method about the first vertex keeps the sums well conditioned.
-  const glm::dvec3& o = positions_[face_vertices_[b]];
+  const glm::dvec3& o = positions[face_vertices[b]];
   for (int c = b; c < e; ++c) {
-    const glm::dvec3 p = positions_[face_vertices_[c]] - o;
-    const glm::dvec3 q = positions_[face_vertices_[c + 1 < e ? c + 1 : b]] - o;
+    const glm::dvec3 p = positions[face_vertices[c]] - o;
+    const glm::dvec3 q = positions[face_vertices[c + 1 < e ? c + 1 : b]] - o;
     n += glm::dvec3(p.y * q.z - p.z * q.y, p.z * q.x - p.x * q.z, p.x * q.y - p.y * q.x);
   }
+  return n;
+}
+
+}  // namespace
+
+glm::dvec3 Mesh::face_normal(int f) const {
+  const glm::dvec3 n = newell(positions_, face_vertices_, face_begin(f), face_end(f));
   return flipped_[f] ? -n : n;
+}
+
+glm::dvec3 Mesh::internal_face_normal(int f) const {
+  const glm::dvec3 n = newell(scaled_.empty() ? positions_ : scaled_, face_vertices_, face_begin(f), face_end(f));
+  return flipped_[f] ? -n : n;
+}
+
+// === Internal units (see scale()): a power of two, so scaling is exact.
+void Mesh::choose_scale() {
+  double largest = 0.0;
+  for (const glm::dvec3& p : positions_)
+    largest = std::max({largest, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  if (largest == 0.0 || (largest >= 0x1p-64 && largest <= 0x1p64)) return;
+  int exponent = 0;
+  std::frexp(largest, &exponent);  // largest = m * 2^exponent, m in [0.5, 1)
+  scale_ = std::ldexp(1.0, -exponent);
+  scaled_.resize(positions_.size());
+  for (size_t v = 0; v < positions_.size(); ++v) scaled_[v] = positions_[v] * scale_;
 }
 
 // === Validation: everything that would make the adjacency meaningless.
@@ -460,7 +487,7 @@ void Mesh::measure_nodes() {
     // An edge between two faces once: its twin's corners are in the same fans.
     if (edge_twin_[c] >= 0 && edge_twin_[c] < c) continue;
     const int n = next_corner(c);
-    const double len = glm::length(positions_[face_vertices_[n]] - positions_[face_vertices_[c]]);
+    const double len = glm::length(internal_position(face_vertices_[n]) - internal_position(face_vertices_[c])) / scale_;
     double& a = node_max_edge_[corner_node_[c]];
     double& b = node_max_edge_[corner_node_[n]];
     a = std::max(a, len);

@@ -22,15 +22,17 @@ struct PolygonFrame {
 
 /// Face f in the plane through its first vertex with its Newell normal, e1 along
 /// its first edge: the isometric map for planar faces, the best-fit plane otherwise.
-inline PolygonFrame polygon_frame(const Mesh& mesh, int f) {
+/// With `internal`, in the mesh's internal units (Mesh::scale()).
+inline PolygonFrame polygon_frame(const Mesh& mesh, int f, bool internal = false) {
   PolygonFrame frame;
   const int begin = mesh.face_begin(f);
-  frame.origin = mesh.position(mesh.corner_vertex(begin));
-  const glm::dvec3 n = mesh.face_normal(f);
+  auto position = [&](int c) { return internal ? mesh.internal_position(mesh.corner_vertex(c)) : mesh.position(mesh.corner_vertex(c)); };
+  frame.origin = position(begin);
+  const glm::dvec3 n = internal ? mesh.internal_face_normal(f) : mesh.face_normal(f);
   const double len = glm::length(n);
   if (!(len > 0.0)) return frame;
   frame.normal = n / len;
-  glm::dvec3 e1 = mesh.position(mesh.corner_vertex(begin + 1)) - frame.origin;
+  glm::dvec3 e1 = position(begin + 1) - frame.origin;
   e1 -= glm::dot(e1, frame.normal) * frame.normal;
   if (!(glm::length(e1) > 0.0)) {
     const glm::dvec3 helper = std::abs(frame.normal.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);

@@ -10,12 +10,14 @@
 
 namespace dgpc {
 
-Source snap_face_point(const Mesh& mesh, int face, const glm::dvec3& point, double tolerance) {
+Source snap_face_point(const Mesh& mesh, int face, const glm::dvec3& point_in, double tolerance) {
   if (face < 0 || face >= mesh.n_faces())
     throw InvalidInput("face " + std::to_string(face) + " is out of range for " + std::to_string(mesh.n_faces()) +
                        " faces");
   const int begin = mesh.face_begin(face), size = mesh.face_size(face);
-  auto pos = [&](int k) { return mesh.position(mesh.corner_vertex(begin + (k % size))); };
+  // In the mesh's internal units, where lengths neither under- nor overflow.
+  const glm::dvec3 point = point_in * mesh.scale();
+  auto pos = [&](int k) { return mesh.internal_position(mesh.corner_vertex(begin + (k % size))); };
   auto length = [&](int k) { return glm::length(pos(k + 1) - pos(k)); };  // edge k -> k+1
   for (int k = 0; k < size; ++k) {
     const double local = std::min(length(k), length(k + size - 1));
@@ -29,7 +31,7 @@ Source snap_face_point(const Mesh& mesh, int face, const glm::dvec3& point, doub
     if (glm::length(point - (a + u * ab)) <= tolerance * std::sqrt(len2))
       return Source::on_edge(mesh.corner_vertex(begin + k), mesh.corner_vertex(begin + (k + 1) % size), u, face);
   }
-  return Source::on_face(face, point);
+  return Source::on_face(face, point_in);
 }
 
 }  // namespace dgpc

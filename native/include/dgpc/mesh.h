@@ -98,6 +98,18 @@ class Mesh {
   const glm::dvec3& node_position(int node) const {
     return positions_[node < n_vertices() ? node : node_vertex_[node]];  // nodes past the vertices: split fans
   }
+
+  // === Internal units: the positions times scale(), a power of two that brings
+  // the largest coordinate into [0.5, 1) when it lies outside [2^-64, 2^64] (and
+  // is 1 otherwise). Exact, so that results are scale invariant: the solvers
+  // compute in these units, where no product of lengths under- or overflows.
+  double scale() const { return scale_; }
+  const glm::dvec3& internal_position(int v) const { return scaled_.empty() ? positions_[v] : scaled_[v]; }
+  const glm::dvec3& internal_node_position(int node) const {
+    return internal_position(node < n_vertices() ? node : node_vertex_[node]);
+  }
+  /// face_normal(f) in internal units.
+  glm::dvec3 internal_face_normal(int f) const;
   /// The fan's corners, counter-clockwise in the internal orientation. An open
   /// fan starts at the corner whose clockwise side is a boundary.
   const int* node_corners_begin(int node) const { return node_corners_.data() + node_corner_offsets_[node]; }
@@ -118,6 +130,7 @@ class Mesh {
 
  private:
   void validate_input() const;
+  void choose_scale();
   void build_corner_tables();
   void find_coincident_vertices(const MeshOptions& options);
   void find_duplicate_faces(const MeshOptions& options);
@@ -144,6 +157,8 @@ class Mesh {
   std::vector<std::uint8_t> node_boundary_;
   std::vector<double> node_max_edge_;
   std::vector<int> duplicate_of_;  // per face, the kept copy or -1; empty when there are no duplicates
+  double scale_ = 1.0;
+  std::vector<glm::dvec3> scaled_;  // positions in internal units; empty when scale_ == 1
 
   MeshDefects defects_;
 };

@@ -95,6 +95,7 @@ class FanCache {
 /// Calls f(neighbour, length) for each face edge at `node`: both edges of each
 /// triangle and quad (lengths from the records) and the two edges of each larger
 /// polygon (measured). An edge between two faces is visited once per face.
+/// Lengths are in the mesh's internal units (Mesh::scale()).
 template <class F>
 void for_each_edge(const Mesh& mesh, int node, const FanCache::Span& fan, F&& f) {
   for (const FanTriangle* t = fan.tri_begin; t < fan.tri_end; ++t) {
@@ -105,9 +106,9 @@ void for_each_edge(const Mesh& mesh, int node, const FanCache::Span& fan, F&& f)
     f(q->a, q->l_a);
     f(q->c, q->l_c);
   }
-  const glm::dvec3& p = mesh.node_position(node);
+  const glm::dvec3& p = mesh.internal_node_position(node);
   for (const int* r = fan.poly_begin; r < fan.poly_end; r += 1 + *r)
-    for (const int i : {r[1], r[*r]}) f(i, glm::length(mesh.node_position(i) - p));
+    for (const int i : {r[1], r[*r]}) f(i, glm::length(mesh.internal_node_position(i) - p));
 }
 
 }  // namespace dgpc::detail
