@@ -20,9 +20,9 @@ target_compile_options(dgpc PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 
 # Mesh file reading stays out of the core library: only the CLI, tests and
 # benchmarks read files.
-find_path(TINYOBJLOADER_INCLUDE_DIR tiny_obj_loader.h REQUIRED)
+# Our own strict OBJ/OFF readers (no third-party parser).
 add_library(dgpc_io STATIC src/mesh_io.cpp)
-target_include_directories(dgpc_io SYSTEM PRIVATE ${TINYOBJLOADER_INCLUDE_DIR})
+target_compile_options(dgpc_io PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(dgpc_io PUBLIC dgpc)
 
 if(DGPC_BUILD_CLI)

@@ -3,7 +3,7 @@
 # Safe to run repeatedly; installs nothing when everything is present.
 set -euo pipefail
 
-packages=(g++ make cmake pkg-config libglm-dev libgtest-dev libtinyobjloader-dev
+packages=(g++ make cmake pkg-config libglm-dev libgtest-dev
           python3-dev python3-numpy python3-pytest python3-venv pybind11-dev blender libcgal-dev
           libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libsm6 libgl1 libegl1)  # last line: bpy headless
 missing=()

@@ -10,6 +10,7 @@ add_executable(dgpc_tests
   native/uv_test.cpp
   native/exp_map_test.cpp
   native/atan2_pair_test.cpp
+  native/robustness_test.cpp
 )
 # Real meshes fetched by scripts/fetch_meshes.sh; tests skip when they are absent.
 set(DGPC_MESH_DIR "${PROJECT_SOURCE_DIR}/.cache/meshes" CACHE PATH "Folder of real test meshes")
@@ -21,6 +22,7 @@ gtest_discover_tests(dgpc_tests DISCOVERY_TIMEOUT 60)
 
 if(DGPC_BUILD_CLI)
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:dgpc_cli>)
+  add_test(NAME cli_robustness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/robustness_test.sh $<TARGET_FILE:dgpc_cli>)
 endif()
 
 if(DGPC_BUILD_PYTHON)

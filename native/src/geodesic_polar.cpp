@@ -103,7 +103,8 @@ void GeodesicPolarSolver::accept(int i, double r, double theta, int pa, int pb) 
   // under eps; a node still waiting in the heap just takes the lower key.
   const double before = n.distance;
   const int m = n.expansions;
-  const bool changed = m < 53 ? r < before * (1.0 - pow2(m - 53)) || (r < before && heap_.contains(i))
+  const bool changed = m == 0 ? r < before
+                     : m < 53 ? r < before * (1.0 - pow2(m - 53)) || (r < before && heap_.contains(i))
                               : r < before && heap_.contains(i);
   n.distance = r;
   n.angle = theta;
@@ -322,10 +323,11 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
   // degenerate input (cancellation, needles) could otherwise undercut it.
   // Internal units until here, the caller's from here.
   const glm::dvec3 s = detail::source_position(mesh_, map.resolved);
+  const glm::dvec3* const x = &mesh_.internal_position(0);
+  const double to_caller = 1.0 / mesh_.scale();  // exact: a power of two
   for (size_t k = 0; k < order.size(); ++k) {
     const auto [vertex, node] = order[k];
-    const double r =
-        std::max(nodes_[node].distance, glm::length(mesh_.internal_position(vertex) - s)) / mesh_.scale();
+    const double r = std::max(nodes_[node].distance, glm::length(x[vertex] - s)) * to_caller;
     double theta = map.mirror ? detail::wrap_angle(-nodes_[node].angle) : nodes_[node].angle;
     if (node == map.frozen_source) theta = 0.0;
     if (!std::isfinite(r) || !std::isfinite(theta))

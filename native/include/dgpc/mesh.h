@@ -55,7 +55,7 @@ struct MeshDefects {
 /// \throws InvalidInput naming the face or vertex for: offsets that are not a
 ///   valid CSR layout, a face with fewer than 3 vertices, a vertex index out of
 ///   range, a vertex repeated within a face, a non-finite coordinate or one
-///   beyond 1e60 (fourth powers of lengths must stay finite). With `options.strict`, also for each tolerated defect, naming
+///   beyond 1e60 (small coordinates have no bound: see scale()). With `options.strict`, also for each tolerated defect, naming
 ///   the edge or vertex.
 class Mesh {
  public:
