@@ -387,16 +387,22 @@ void Mesh::find_coincident_vertices(const MeshOptions& options) {
     std::memcpy(&b, &x, sizeof b);
     return b;
   };
-  size_t size = 16;
-  while (size < 2 * static_cast<size_t>(n)) size *= 2;
+  // splitmix64's finaliser: every input bit reaches the high bits used as the slot
+  // (coordinates like small integers have all-zero low mantissa bits).
+  auto mix = [](std::uint64_t h) {
+    h = (h ^ (h >> 30)) * 0xBF58476D1CE4E5B9ull;
+    h = (h ^ (h >> 27)) * 0x94D049BB133111EBull;
+    return h ^ (h >> 31);
+  };
+  int log_size = 4;
+  while ((size_t{1} << log_size) < 2 * static_cast<size_t>(n)) ++log_size;
+  const size_t size = size_t{1} << log_size;
   std::vector<int> table(size, -1);
   for (int v = 0; v < n; ++v) {
     if (!used(v)) continue;
     const glm::dvec3& p = positions_[v];
-    std::uint64_t h = bits(p.x) * 0x9E3779B97F4A7C15ull;
-    h = (h ^ bits(p.y)) * 0xC2B2AE3D27D4EB4Full;
-    h = (h ^ bits(p.z)) * 0x165667B19E3779F9ull;
-    for (size_t at = (h ^ (h >> 29)) & (size - 1);; at = (at + 1) & (size - 1)) {
+    const std::uint64_t h = mix(mix(mix(bits(p.x)) ^ bits(p.y)) ^ bits(p.z));
+    for (size_t at = h >> (64 - log_size);; at = (at + 1) & (size - 1)) {
       if (table[at] < 0) {
         table[at] = v;
         break;
