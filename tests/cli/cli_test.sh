@@ -99,14 +99,14 @@ expect_error "repeat below 1" 2 "--repeat must be at least 1" polar "$tmp/grid.o
 expect_error "info: unknown option" 2 "unknown option '--vertex'" info "$tmp/grid.obj" --vertex 1
 expect_error "info: no mesh" 2 "missing MESH" info
 expect_error "unknown format" 1 "unknown mesh format '.ply' (expected .obj or .off)" info "$tmp/quad.off.ply"
-printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n' > "$tmp/zero.obj"  # OBJ indices start at 1: tinyobjloader's message
-expect_error "OBJ parse error" 1 "$tmp/zero.obj: Failed parse" info "$tmp/zero.obj"
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n' > "$tmp/zero.obj"  # OBJ indices start at 1
+expect_error "OBJ parse error" 1 "$tmp/zero.obj:4: face 0 has vertex index 0 (OBJ indices start at 1)" info "$tmp/zero.obj"
 # OFF files that end early or hold no counts, no face size, a bad vertex index.
 off_error() {  # off_error NAME NEEDLE CONTENT
   printf '%b' "$3" > "$tmp/$1.off"
   expect_error "OFF $1" 1 "$tmp/$1.off$2" info "$tmp/$1.off"
 }
-off_error truncated ": unexpected end of file after line 3" 'OFF\n3 1 0\n0 0 0\n'
+off_error truncated ": unexpected end of file after line 4" 'OFF\n3 1 0\n0 0 0\n# long enough for its counts, yet ends early\n'
 off_error no-counts ":2: expected vertex and face counts" 'OFF\n3\n0 0 0\n'
 off_error negative ":2: invalid vertex or face count" 'OFF\n-3 1 0\n'
 off_error face-size ":6: expected a vertex count for face 0" 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\nx 0 1 2\n'
