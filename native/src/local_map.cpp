@@ -325,7 +325,14 @@ LocalMap edge_map(const Mesh& mesh, int a, int b, double t, const GeodesicPolarO
   map.resolved = Source::on_edge(a, b, t, face_hint);
   // The hinted face's side of the edge, else the lowest-index face on it.
   const auto hinted = std::find_if(reps.begin(), reps.end(), [&](int c) { return mesh.corner_face(c) == face_hint; });
-  const int ref = hinted != reps.end() ? *hinted : reps.front();
+  const int picked = hinted != reps.end() ? *hinted : reps.front();
+  // A dropped duplicate face joins no edge: its kept copy's corner on the edge
+  // holds the hinge (same internal orientation); the picked face's own
+  // orientation still fixes the caller's.
+  int ref = picked;
+  if (const int kept = mesh.duplicate_of(mesh.corner_face(picked)); kept >= 0)
+    for (const int c : reps)
+      if (mesh.corner_face(c) == kept) ref = c;
   std::vector<int> hinge{ref};
   if (mesh.edge_twin(ref) >= 0) hinge.push_back(mesh.edge_twin(ref));
 
@@ -349,7 +356,7 @@ LocalMap edge_map(const Mesh& mesh, int a, int b, double t, const GeodesicPolarO
     }
   }
   normal = glm::length(normal) > 0.0 ? glm::normalize(normal) : any_perpendicular(e1);
-  map.mirror = mesh.is_flipped(mesh.corner_face(ref));
+  map.mirror = mesh.is_flipped(mesh.corner_face(picked));
   dvec3 frame_e1 = e1;
   if (options.direction) {
     frame_e1 = tangent_direction(*options.direction, normal);

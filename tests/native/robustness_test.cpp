@@ -160,6 +160,15 @@ TEST(Robustness, DuplicateFacesAreDroppedAndStayExact) {
       expect_polar(mesh, p, planar_expected(mesh, point, mesh.position(7) - mesh.position(6), mirror), 1e-12,
                    1e-12);
     }
+    // An edge source picked on either copy: both sides of the edge seeded, exact.
+    const glm::dvec3 on_edge = 0.7 * mesh.position(6) + 0.3 * mesh.position(7);
+    for (const int f : {5, 16}) {
+      const PolarCoordinates p = geodesic_polar(mesh, Source::on_edge(6, 7, 0.3, f));
+      ASSERT_EQ(p.vertices.size(), 25u) << "edge source picked on face " << f;
+      const bool mirror = f == 16 && reversed;
+      expect_polar(mesh, p, planar_expected(mesh, on_edge, mesh.position(7) - mesh.position(6), mirror), 1e-12,
+                   1e-12);
+    }
     expect_invalid([&] { make_mesh(a, MeshOptions{true}); }, "face 16 duplicates face 5");
   }
 }
