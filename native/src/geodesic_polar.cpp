@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -32,6 +34,14 @@ double kahan_heron(double x, double y, double z) {
   if (q < 0.0) return -1.0;
   const double product = (a + (b + c)) * q * (c + (a - b)) * (a + (b - c));
   return product >= 0.0 ? std::sqrt(product) : -1.0;
+}
+
+// 2^e for -1022 <= e <= 1023, without a library call.
+double pow2(int e) {
+  const std::uint64_t bits = static_cast<std::uint64_t>(1023 + e) << 52;
+  double x;
+  std::memcpy(&x, &bits, sizeof x);
+  return x;
 }
 
 // theta wrapped into [0, 2*pi), for arguments within one turn of that range.
@@ -75,7 +85,7 @@ void GeodesicPolarSolver::seed(int node, double r, double theta) {
 double GeodesicPolarSolver::expand_limit(int node) const {
   // Covering: a face reaching into the radius has its vertices within one edge of
   // it, and their updates come from neighbours within one more edge.
-  return cover_faces_ ? max_distance_ + 2.0 * mesh_.node_max_edge(node) : max_distance_;
+  return cover_faces_ ? max_distance_ + 2.0 * mesh_.scale() * mesh_.node_max_edge(node) : max_distance_;
 }
 
 void GeodesicPolarSolver::accept(int i, double r, double theta, int pa, int pb) {
@@ -86,8 +96,16 @@ void GeodesicPolarSolver::accept(int i, double r, double theta, int pa, int pb) 
     fans_.prefetch_entry(i);  // newly reached: it will be popped soon
   }
   // Re-expand only on a real change of r; a same-parent refresh with equal r
-  // just takes the refreshed theta.
-  const bool changed = r < n.distance;
+  // just takes the refreshed theta. Work bound: after its m-th expansion a node
+  // is expanded again only if r drops by more than 2^(m-53) relative, so at most
+  // 54 times (53 = double's precision), whatever the updates do on degenerate
+  // input where they need not be consistent. Below m ~ 10 the threshold is far
+  // under eps; a node still waiting in the heap just takes the lower key.
+  const double before = n.distance;
+  const int m = n.expansions;
+  const bool changed = m == 0 ? r < before
+                     : m < 53 ? r < before * (1.0 - pow2(m - 53)) || (r < before && heap_.contains(i))
+                              : r < before && heap_.contains(i);
   n.distance = r;
   n.angle = theta;
   n.parent_a = pa;
@@ -213,11 +231,12 @@ __attribute__((always_inline)) inline void GeodesicPolarSolver::relax(int i, int
 // loop over ordinary faces stays as tight: each convex piece at j is updated as a
 // polygon of its own (Section 4.2), then each sight line by Dijkstra's update.
 // Geodesics that bend at the face's reflex corners chain these through them.
+// Lengths in internal units, like the ordinary faces'.
 __attribute__((noinline)) void GeodesicPolarSolver::relax_split(int j, const NodeState& popped, const int* record,
                                                                 double eps, int frozen_source) {
   const NodeState nj = popped;  // a local copy: no store through accept() can alias it
   const int pa = nj.parent_a, pb = nj.parent_b;
-  const glm::dvec3& pj = mesh_.node_position(j);
+  const glm::dvec3& pj = mesh_.internal_node_position(j);
   const int* x = record + 4;
   for (int p = 0; p < record[3]; ++p, x += 1 + *x) {
     const int m = *x;
@@ -226,13 +245,14 @@ __attribute__((noinline)) void GeodesicPolarSolver::relax_split(int j, const Nod
     for (int q = 0; q < m; ++q) {
       const int i = others[q];
       if (i == pa || i == pb) continue;
-      const glm::dvec3 d = mesh_.node_position(i) - pj;
+      const glm::dvec3 d = mesh_.internal_node_position(i) - pj;
       const double l_ij = glm::length(d);
       for (const int side : {+1, -1}) {
         const int k = side > 0 ? next : prev;
         if (k == i) continue;
-        const glm::dvec3 e = mesh_.node_position(k) - pj;
-        const Geometry g{l_ij, glm::length(d - e), glm::length(e), glm::dot(d, e), glm::length(glm::cross(d, e))};
+        const glm::dvec3 e = mesh_.internal_node_position(k) - pj;
+        const double l_ik = glm::length(mesh_.internal_node_position(i) - mesh_.internal_node_position(k));
+        const Geometry g{l_ij, l_ik, glm::length(e), glm::dot(d, e), glm::length(glm::cross(d, e))};  // no cancellation
         relax(i, j, nj, k, side, g, eps, frozen_source);
       }
     }
@@ -241,7 +261,7 @@ __attribute__((noinline)) void GeodesicPolarSolver::relax_split(int j, const Nod
     const int i = *s;
     NodeState& ni = nodes_[i];
     if (i == pa || i == pb || ni.state == kFrozen) continue;
-    const double from_j = nj.distance + glm::length(mesh_.node_position(i) - pj);
+    const double from_j = nj.distance + glm::length(mesh_.internal_node_position(i) - pj);
     if (ni.distance > from_j * (1.0 + eps) || (from_j < ni.distance && ni.parent_a == j && ni.parent_b == -1))
       accept(i, from_j, nj.angle, j, -1);
   }
@@ -252,6 +272,7 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
   while (!heap_.empty()) {
     const int j = heap_.pop();
     ++popped_;
+    ++nodes_[j].expansions;
     // Large meshes make this loop wait on memory: the next pop's fan starts
     // loading while this one is worked on, and this fan's node loads are issued
     // at once.
@@ -292,7 +313,7 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
       if (q->c != pa && q->c != pb)
         relax(q->c, j, nj, q->a, +1, Geometry{q->l_c, q->l_ac, q->l_a, q->dot_ac, q->cross_ac}, eps, frozen_source);
     }
-    const glm::dvec3& pj = mesh_.node_position(j);
+    const glm::dvec3& pj = mesh_.internal_node_position(j);
     for (const int* r = fan.poly_begin; r < fan.poly_end; r = detail::next_record(r)) {
       if (detail::is_split_record(r)) {  // a non-convex face, out of line
         relax_split(j, nj, r, eps, frozen_source);
@@ -304,13 +325,14 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
       for (int q = 0; q < m; ++q) {
         const int i = others[q];
         if (i == pa || i == pb) continue;
-        const glm::dvec3 d = mesh_.node_position(i) - pj;
+        const glm::dvec3 d = mesh_.internal_node_position(i) - pj;
         const double l_ij = glm::length(d);
         for (const int side : {+1, -1}) {
           const int k = side > 0 ? next : prev;
           if (k == i) continue;
-          const glm::dvec3 e = mesh_.node_position(k) - pj;
-          const Geometry g{l_ij, glm::length(d - e), glm::length(e), glm::dot(d, e), glm::length(glm::cross(d, e))};
+          const glm::dvec3 e = mesh_.internal_node_position(k) - pj;
+          const Geometry g{l_ij, glm::length(mesh_.internal_node_position(i) - mesh_.internal_node_position(k)), glm::length(e),
+                           glm::dot(d, e), glm::length(glm::cross(d, e))};  // |i - k| without cancellation
           relax(i, j, nj, k, side, g, eps, frozen_source);
         }
       }
@@ -322,7 +344,7 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
   detail::validate_options(options);
 
   reset();
-  max_distance_ = options.max_distance;
+  max_distance_ = options.max_distance * mesh_.scale();  // internal units, like every distance below
   cover_faces_ = options.cover_faces;
   const detail::LocalMap map = detail::build_local_map(mesh_, source, options);
   for (const detail::Seed& s : map.seeds) seed(s.node, s.r, s.theta);
@@ -341,9 +363,15 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
   result.vertices.resize(order.size());
   result.distance.resize(order.size());
   result.angle.resize(order.size());
+  // The documented bound r >= |x - s| holds for every geodesic; rounding on
+  // degenerate input (cancellation, needles) could otherwise undercut it.
+  // Internal units until here, the caller's from here.
+  const glm::dvec3 s = detail::source_position(mesh_, map.resolved);
+  const glm::dvec3* const x = &mesh_.internal_position(0);
+  const double to_caller = 1.0 / mesh_.scale();  // exact: a power of two
   for (size_t k = 0; k < order.size(); ++k) {
     const auto [vertex, node] = order[k];
-    const double r = nodes_[node].distance;
+    const double r = std::max(nodes_[node].distance, glm::length(x[vertex] - s)) * to_caller;
     double theta = map.mirror ? detail::wrap_angle(-nodes_[node].angle) : nodes_[node].angle;
     if (node == map.frozen_source) theta = 0.0;
     if (!std::isfinite(r) || !std::isfinite(theta))

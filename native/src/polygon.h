@@ -25,15 +25,17 @@ struct PolygonFrame {
 
 /// Face f in the plane through its first vertex with its Newell normal, e1 along
 /// its first edge: the isometric map for planar faces, the best-fit plane otherwise.
-inline PolygonFrame polygon_frame(const Mesh& mesh, int f) {
+/// With `internal`, in the mesh's internal units (Mesh::scale()).
+inline PolygonFrame polygon_frame(const Mesh& mesh, int f, bool internal = false) {
   PolygonFrame frame;
   const int begin = mesh.face_begin(f);
-  frame.origin = mesh.position(mesh.corner_vertex(begin));
-  const glm::dvec3 n = mesh.face_normal(f);
+  auto position = [&](int c) { return internal ? mesh.internal_position(mesh.corner_vertex(c)) : mesh.position(mesh.corner_vertex(c)); };
+  frame.origin = position(begin);
+  const glm::dvec3 n = internal ? mesh.internal_face_normal(f) : mesh.face_normal(f);
   const double len = glm::length(n);
   if (!(len > 0.0)) return frame;
   frame.normal = n / len;
-  glm::dvec3 e1 = mesh.position(mesh.corner_vertex(begin + 1)) - frame.origin;
+  glm::dvec3 e1 = position(begin + 1) - frame.origin;
   e1 -= glm::dot(e1, frame.normal) * frame.normal;
   if (!(glm::length(e1) > 0.0)) {
     const glm::dvec3 helper = std::abs(frame.normal.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
@@ -45,9 +47,12 @@ inline PolygonFrame polygon_frame(const Mesh& mesh, int f) {
 }
 
 /// polygon_frame with e2 (and the normal) reversed for a flipped face, so that
-/// the corners in the caller's order run counter-clockwise in the plane.
+/// the corners in the caller's order run counter-clockwise in the plane. Always
+/// in the mesh's internal units (Mesh::scale()): the convex split and the
+/// visibility tests multiply coordinates, which must neither underflow nor
+/// overflow whatever the caller's units.
 inline PolygonFrame polygon_frame_ccw(const Mesh& mesh, int f) {
-  PolygonFrame frame = polygon_frame(mesh, f);
+  PolygonFrame frame = polygon_frame(mesh, f, true);
   if (mesh.is_flipped(f)) {
     frame.e2 = -frame.e2;
     frame.normal = -frame.normal;
@@ -86,10 +91,11 @@ inline std::vector<char> split_seen_from(const FaceSplit& split, int k) {
   return seen;
 }
 
-/// Face f's corners in the plane of polygon_frame_ccw(mesh, f).
+/// Face f's corners in the plane of polygon_frame_ccw(mesh, f), in internal units.
 inline std::vector<glm::dvec2> flat_corners(const Mesh& mesh, int f, const PolygonFrame& frame) {
   std::vector<glm::dvec2> flat;
-  for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c) flat.push_back(frame.flat(mesh.position(mesh.corner_vertex(c))));
+  for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c)
+    flat.push_back(frame.flat(mesh.internal_position(mesh.corner_vertex(c))));
   return flat;
 }
 

@@ -354,5 +354,139 @@ TEST(NonConvex, SelfIntersectingFaceIsNotSplit) {
   for (const double r : p.distance) EXPECT_TRUE(std::isfinite(r));
 }
 
+
+// === Scale: a power-of-two internal scale (Mesh::scale()) makes the split, the
+// seeds and the propagation the same at any size. In the caller's units the
+// split's cross products underflow at 1e-300 (the face kept its chords). The
+// shape is first brought within [-1, 1] (coordinates beyond 1e60 are refused).
+void expect_scale_invariant(const Arrays& shape, bool face_sources = true) {
+  const Mesh original = make_mesh(shape);
+  std::vector<Source> sources;
+  for (int v = 0; v < original.n_vertices(); ++v) sources.push_back(Source::at_vertex(v));
+  for (const auto& [u, w] : mesh_edges(original)) sources.push_back(Source::on_edge(u, w, 0.3));
+  for (int f = 0; f < original.n_faces() && face_sources; ++f)
+    for (const dvec3& p : points_in_face(original, f)) sources.push_back(Source::on_face(f, p / 8.0));
+  const Arrays a = transformed(shape, [](const dvec3& p) { return p / 8.0; });  // every shape here is within 8
+  const Mesh unit = make_mesh(a);
+  std::vector<PolarCoordinates> want;
+  for (const Source& source : sources) want.push_back(geodesic_polar(unit, source));
+  for (const double s : {1e-80, 1e-300, 1e60}) {
+    SCOPED_TRACE("scale 1e" + std::to_string(static_cast<int>(std::lround(std::log10(s)))));
+    const Mesh mesh = make_mesh(transformed(a, [s](const dvec3& p) { return p * s; }));
+    for (int f = 0; f < unit.n_faces(); ++f)
+      EXPECT_EQ(mesh.face_split(f) != nullptr, unit.face_split(f) != nullptr) << "face " << f;
+    for (size_t i = 0; i < sources.size(); ++i) {
+      Source source = sources[i];
+      source.point = source.point * s;
+      const PolarCoordinates p = geodesic_polar(mesh, source);
+      const PolarCoordinates& q = want[i];
+      ASSERT_EQ(p.vertices, q.vertices) << describe(sources[i]);
+      for (size_t k = 0; k < p.vertices.size(); ++k) {
+        EXPECT_NEAR(p.distance[k] / s, q.distance[k], 1e-12 * std::max(1.0, q.distance[k]))
+            << describe(sources[i]) << ", vertex " << p.vertices[k];
+        EXPECT_NEAR(angle_diff(p.angle[k], q.angle[k]), 0.0, kTolTheta)
+            << describe(sources[i]) << ", vertex " << p.vertices[k];
+      }
+    }
+  }
+}
+
+// A U face with a quad on its right arm, [2,3] x [2,3]. With `coincident`, the
+// quad starts at vertex 10, a copy of the arm's inner top corner 3 = (2, 2):
+// a zero-length edge 10 -> 3 at that corner.
+Arrays u_with_roof(bool coincident) {
+  Arrays a = planar_faces({{{0, 0}, {3, 0}, {3, 2}, {2, 2}, {2, 1}, {1, 1}, {1, 2}, {0, 2}},
+                           {{2, 2}, {3, 2}, {3, 3}, {2, 3}}});
+  if (coincident) {
+    a.positions.push_back(a.positions[3]);
+    a.face_vertices.insert(a.face_vertices.begin() + a.face_offsets[1], 10);
+    a.face_offsets[2] += 1;
+  }
+  return a;
+}
+
+TEST(NonConvex, ScaleInvariance) {
+  expect_scale_invariant(l_in_square());
+  expect_scale_invariant(comb_on_strip(3));
+  expect_scale_invariant(u_face());
+  expect_scale_invariant(u_with_roof(true));
+  // Non-planar (points_in_face lie in z = 0, off this face): vertex and edge sources.
+  expect_scale_invariant(transformed(l_face(), [](const dvec3& p) { return dvec3(p.x, p.y, 0.05 * p.x * p.y); }),
+                         false);
+}
+
+// === Input defects next to a split face. A zero-length edge at the source:
+// the vertex's sectors merge the coincident corners' faces, and in the U face
+// only the corners seen inside it are seeded: (1, 2) is 3 away around the
+// reflex corners, not the chord 1 across the gap.
+TEST(NonConvex, ZeroLengthEdgeAtACornerOfASplitFace) {
+  const Mesh mesh = make_mesh(u_with_roof(true));
+  const Mesh plain = make_mesh(u_with_roof(false));
+  EXPECT_EQ(mesh.defects().zero_length_edges, 1);
+  EXPECT_EQ(mesh.defects().coincident_vertices, 1);
+  ASSERT_NE(mesh.face_split(0), nullptr);
+  const std::vector<DomainPath> want = domain_paths(plain, plain.position(3));
+  for (const int v : {3, 10}) {
+    SCOPED_TRACE("source vertex " + std::to_string(v));
+    const PolarCoordinates p = geodesic_polar(mesh, Source::at_vertex(v));
+    ASSERT_EQ(p.vertices.size(), 11u);
+    for (size_t k = 0; k < p.vertices.size(); ++k) {
+      const int u = p.vertices[k];
+      const DomainPath& w = want[u == 10 ? 3 : u];
+      EXPECT_NEAR(p.distance[k], w.r, kTolR * mesh_size(mesh)) << "vertex " << u;
+      if (!w.theta_defined || w.r == 0.0) continue;
+      const dvec3 d = w.first - plain.position(3);
+      EXPECT_NEAR(angle_diff(p.angle[k], std::atan2(glm::dot(d, p.frame.e2), glm::dot(d, p.frame.e1))), 0.0,
+                  kTolTheta)
+          << "vertex " << u;
+    }
+    const auto at = std::find(p.vertices.begin(), p.vertices.end(), 6) - p.vertices.begin();
+    EXPECT_NEAR(p.distance[at], 3.0, 1e-12);
+  }
+}
+
+// A duplicate of the non-convex face (same cycle or reversed) is dropped: every
+// source, on either copy, gives the answers of the mesh without it.
+TEST(NonConvex, DuplicateOfASplitFace) {
+  for (const bool reversed : {false, true}) {
+    SCOPED_TRACE(reversed ? "reversed copy" : "same cycle");
+    const Arrays base = l_in_square();
+    Arrays a = base;
+    std::vector<int> copy(a.face_vertices.begin() + a.face_offsets[0], a.face_vertices.begin() + a.face_offsets[1]);
+    if (reversed) std::reverse(copy.begin(), copy.end());
+    a.face_vertices.insert(a.face_vertices.end(), copy.begin(), copy.end());
+    a.face_offsets.push_back(static_cast<int>(a.face_vertices.size()));
+    const Mesh mesh = make_mesh(a), plain = make_mesh(base);
+    const int dup = mesh.n_faces() - 1;
+    EXPECT_EQ(mesh.defects().duplicate_faces, 1);
+    EXPECT_EQ(mesh.duplicate_of(dup), 0);
+    ASSERT_NE(mesh.face_split(0), nullptr);
+    std::vector<Source> sources;
+    for (int v = 0; v < mesh.n_vertices(); ++v) sources.push_back(Source::at_vertex(v, dup));
+    for (int c = mesh.face_begin(0); c < mesh.face_end(0); ++c) {
+      const int u = mesh.corner_vertex(c);
+      const int w = mesh.corner_vertex(c + 1 < mesh.face_end(0) ? c + 1 : mesh.face_begin(0));
+      for (const int f : {0, dup}) sources.push_back(Source::on_edge(u, w, 0.3, f));
+    }
+    for (const dvec3& p : points_in_face(plain, 0))
+      for (const int f : {0, dup}) sources.push_back(Source::on_face(f, p));
+    for (const Source& source : sources) {
+      const PolarCoordinates p = geodesic_polar(mesh, source);
+      const dvec3 s = source_point(mesh, source);
+      const std::vector<DomainPath> want = domain_paths(plain, s);
+      ASSERT_EQ(static_cast<int>(p.vertices.size()), mesh.n_vertices()) << describe(source);
+      for (size_t k = 0; k < p.vertices.size(); ++k) {
+        const DomainPath& w = want[p.vertices[k]];
+        EXPECT_NEAR(p.distance[k], w.r, kTolR * mesh_size(mesh)) << describe(source) << ", vertex " << p.vertices[k];
+        if (!w.theta_defined || w.r < 1e-9) continue;
+        const dvec3 d = w.first - s;
+        EXPECT_NEAR(angle_diff(p.angle[k], std::atan2(glm::dot(d, p.frame.e2), glm::dot(d, p.frame.e1))), 0.0,
+                    kTolTheta)
+            << describe(source) << ", vertex " << p.vertices[k];
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dgpc::test
