@@ -368,8 +368,19 @@ void expect_scale_invariant(const Arrays& shape, bool face_sources = true) {
     for (const dvec3& p : points_in_face(original, f)) sources.push_back(Source::on_face(f, p / 8.0));
   const Arrays a = transformed(shape, [](const dvec3& p) { return p / 8.0; });  // every shape here is within 8
   const Mesh unit = make_mesh(a);
-  std::vector<PolarCoordinates> want;
-  for (const Source& source : sources) want.push_back(geodesic_polar(unit, source));
+  // Whole-mesh queries, and ones within a radius covering its faces (in the
+  // caller's units; the stop reads face perimeters).
+  auto limited = [](double radius) {
+    GeodesicPolarOptions options;
+    options.max_distance = radius;
+    options.cover_faces = true;
+    return options;
+  };
+  std::vector<PolarCoordinates> want, want_limited;
+  for (const Source& source : sources) {
+    want.push_back(geodesic_polar(unit, source));
+    want_limited.push_back(geodesic_polar(unit, source, limited(0.15)));
+  }
   for (const double s : {1e-80, 1e-300, 1e60}) {
     SCOPED_TRACE("scale 1e" + std::to_string(static_cast<int>(std::lround(std::log10(s)))));
     const Mesh mesh = make_mesh(transformed(a, [s](const dvec3& p) { return p * s; }));
@@ -378,14 +389,17 @@ void expect_scale_invariant(const Arrays& shape, bool face_sources = true) {
     for (size_t i = 0; i < sources.size(); ++i) {
       Source source = sources[i];
       source.point = source.point * s;
-      const PolarCoordinates p = geodesic_polar(mesh, source);
-      const PolarCoordinates& q = want[i];
-      ASSERT_EQ(p.vertices, q.vertices) << describe(sources[i]);
-      for (size_t k = 0; k < p.vertices.size(); ++k) {
-        EXPECT_NEAR(p.distance[k] / s, q.distance[k], 1e-12 * std::max(1.0, q.distance[k]))
-            << describe(sources[i]) << ", vertex " << p.vertices[k];
-        EXPECT_NEAR(angle_diff(p.angle[k], q.angle[k]), 0.0, kTolTheta)
-            << describe(sources[i]) << ", vertex " << p.vertices[k];
+      for (const bool whole : {true, false}) {
+        const PolarCoordinates p =
+            whole ? geodesic_polar(mesh, source) : geodesic_polar(mesh, source, limited(0.15 * s));
+        const PolarCoordinates& q = whole ? want[i] : want_limited[i];
+        ASSERT_EQ(p.vertices, q.vertices) << describe(sources[i]) << (whole ? "" : ", within a radius");
+        for (size_t k = 0; k < p.vertices.size(); ++k) {
+          EXPECT_NEAR(p.distance[k] / s, q.distance[k], 1e-12 * std::max(1.0, q.distance[k]))
+              << describe(sources[i]) << ", vertex " << p.vertices[k];
+          EXPECT_NEAR(angle_diff(p.angle[k], q.angle[k]), 0.0, kTolTheta)
+              << describe(sources[i]) << ", vertex " << p.vertices[k];
+        }
       }
     }
   }
