@@ -10,6 +10,8 @@ add_library(dgpc STATIC
   src/sources.cpp
   src/uv.cpp
   src/nearest.cpp
+  src/mesh_update.cpp
+  src/resample.cpp
   src/polygon.cpp
 )
 target_include_directories(dgpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -101,7 +103,9 @@ endif()
 if(DGPC_BUILD_PYTHON AND NOT SKBUILD)
   # The add-on as Blender installs it: its Python files plus the compiled core,
   # assembled in build/addon/dgpc_decal; `addon_zip` packs the installable zip.
-  set(DGPC_ADDON_SOURCES __init__.py native.py core.py bl_compat.py bl_mesh.py stamping.py material.py render.py props.py ops.py ui.py)
+  set(DGPC_ADDON_SOURCES __init__.py native.py core.py bl_compat.py bl_mesh.py stamping.py material.py render.py props.py ops.py ui.py
+    decal_logic.py decal_compute.py decal_material.py stack.py stack_props.py stack_ops.py place.py preview.py
+    relax.py relax_ops.py)
   set(DGPC_ADDON_DIR ${CMAKE_BINARY_DIR}/addon/dgpc_decal)
   set(_addon_outputs)
   foreach(f ${DGPC_ADDON_SOURCES})

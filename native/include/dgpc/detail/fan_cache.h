@@ -6,6 +6,7 @@
 // or square roots are read for them afterwards. Building lazily keeps the Mesh
 // cheap to construct and a local query's cost proportional to what it touches.
 
+#include <cstdint>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -39,7 +40,14 @@ struct FanQuad {
 
 class FanCache {
  public:
-  explicit FanCache(const Mesh& mesh) : mesh_(mesh), entries_(mesh.n_nodes()) {}
+  explicit FanCache(const Mesh& mesh)
+      : mesh_(mesh), entries_(mesh.n_nodes()), revision_(mesh.geometry_revision()) {}
+
+  /// Drops the records of nodes whose faces moved since the last call
+  /// (Mesh::update_positions); call at the start of each query.
+  void sync() {
+    if (revision_ != mesh_.geometry_revision()) sync_moved();
+  }
 
   struct Span {
     const FanTriangle* tri_begin;
@@ -86,6 +94,7 @@ class FanCache {
   };
 
   void build(int node, Entry& e);
+  void sync_moved();
   void build_split(int c, const FaceSplit& split, bool flip);
 
   const Mesh& mesh_;
@@ -93,6 +102,9 @@ class FanCache {
   std::vector<FanTriangle> triangles_;
   std::vector<FanQuad> quads_;
   std::vector<int> polygons_;
+  std::uint64_t revision_ = 0;     // mesh geometry the records describe
+  size_t stale_ = 0;               // records of dropped entries still in the arrays
+  std::vector<int> moved_scratch_;
 };
 
 /// A face split into convex pieces (Mesh::face_split) takes one record in the
