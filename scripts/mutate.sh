@@ -27,14 +27,14 @@ mutation no-angle-scaling native/src/local_map.cpp \
   'scale = kTwoPi / angle_sum;' \
   'scale = 1.0;'
 mutation boundary-as-interior native/src/local_map.cpp \
-  'const bool closed = !mesh.node_is_boundary(node);' \
-  'const bool closed = true;'
+  'closed = !mesh.node_is_boundary(node);' \
+  'closed = true;'
 mutation no-excess-boundary-scaling native/src/local_map.cpp \
   '(closed || angle_sum > kTwoPi)' \
   '(closed)'
 mutation no-boundary-gap-ray native/src/local_map.cpp \
-  $'if (!closed) {\n      const dvec3 a = mesh.position(mesh.corner_vertex(oriented_prev(mesh, fan[m - 1]))) - s;' \
-  $'if (false) {\n      const dvec3 a = mesh.position(mesh.corner_vertex(oriented_prev(mesh, fan[m - 1]))) - s;'
+  $'if (!closed) {\n      const dvec3 a = mesh.internal_position(mesh.corner_vertex(sectors[m - 1].last)) - s;' \
+  $'if (false) {\n      const dvec3 a = mesh.internal_position(mesh.corner_vertex(sectors[m - 1].last)) - s;'
 mutation eps-1e-3 native/include/dgpc/geodesic_polar.h \
   'double eps = 1e-12;' \
   'double eps = 1e-3;'

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <utility>
@@ -43,25 +45,55 @@ Mesh::Mesh(std::vector<glm::dvec3> positions, std::vector<int> face_offsets,
       face_offsets_(std::move(face_offsets)),
       face_vertices_(std::move(face_vertices)) {
   validate_input();
+  choose_scale();
   build_corner_tables();
+  find_coincident_vertices(options);
+  find_duplicate_faces(options);
   match_edges(options);
   orient_pieces(options);
   build_fans(options);
+  attach_duplicates();
   measure_nodes();
   split_nonconvex_faces();
 }
 
-glm::dvec3 Mesh::face_normal(int f) const {
+namespace {
+
+// Newell's method about the first vertex keeps the sums well conditioned.
+glm::dvec3 newell(const std::vector<glm::dvec3>& positions, const std::vector<int>& face_vertices, int b, int e) {
   glm::dvec3 n(0.0);
-  const int b = face_begin(f), e = face_end(f);
-  // Newell's method about the first vertex keeps the sums well conditioned.
-  const glm::dvec3& o = positions_[face_vertices_[b]];
+  const glm::dvec3& o = positions[face_vertices[b]];
   for (int c = b; c < e; ++c) {
-    const glm::dvec3 p = positions_[face_vertices_[c]] - o;
-    const glm::dvec3 q = positions_[face_vertices_[c + 1 < e ? c + 1 : b]] - o;
+    const glm::dvec3 p = positions[face_vertices[c]] - o;
+    const glm::dvec3 q = positions[face_vertices[c + 1 < e ? c + 1 : b]] - o;
     n += glm::dvec3(p.y * q.z - p.z * q.y, p.z * q.x - p.x * q.z, p.x * q.y - p.y * q.x);
   }
+  return n;
+}
+
+}  // namespace
+
+glm::dvec3 Mesh::face_normal(int f) const {
+  const glm::dvec3 n = newell(positions_, face_vertices_, face_begin(f), face_end(f));
   return flipped_[f] ? -n : n;
+}
+
+glm::dvec3 Mesh::internal_face_normal(int f) const {
+  const glm::dvec3 n = newell(scaled_.empty() ? positions_ : scaled_, face_vertices_, face_begin(f), face_end(f));
+  return flipped_[f] ? -n : n;
+}
+
+// === Internal units (see scale()): a power of two, so scaling is exact.
+void Mesh::choose_scale() {
+  double largest = 0.0;
+  for (const glm::dvec3& p : positions_)
+    largest = std::max({largest, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  if (largest == 0.0 || (largest >= 0x1p-64 && largest <= 0x1p64)) return;
+  int exponent = 0;
+  std::frexp(largest, &exponent);  // largest = m * 2^exponent, m in [0.5, 1)
+  scale_ = std::ldexp(1.0, -exponent);
+  scaled_.resize(positions_.size());
+  for (size_t v = 0; v < positions_.size(); ++v) scaled_[v] = positions_[v] * scale_;
 }
 
 // === Validation: everything that would make the adjacency meaningless.
@@ -146,11 +178,14 @@ void Mesh::match_edges(const MeshOptions& options) {
   for (int v = 0; v < n_vertices(); ++v) {
     auto* b = items.data() + offsets[v];
     auto* e = items.data() + offsets[v + 1];
+    if (!duplicate_of_.empty())  // dropped duplicate faces join no edge
+      e = std::remove_if(b, e, [&](int c) { return duplicate_of_[corner_face_[c]] >= 0; });
     std::sort(b, e, [&](int x, int y) { return hi(x) < hi(y) || (hi(x) == hi(y) && x < y); });
     for (auto* g = b; g < e;) {
       auto* h = g + 1;
       while (h < e && hi(*h) == hi(*g)) ++h;
       const long count = h - g;
+      if (positions_[v] == positions_[hi(*g)]) ++defects_.zero_length_edges;  // strict refused them as coincident
       if (count == 2) {
         edge_twin_[g[0]] = g[1];
         edge_twin_[g[1]] = g[0];
@@ -283,6 +318,7 @@ void Mesh::build_fans(const MeshOptions& options) {
     for (const int* it = vb; it < ve; ++it) {
       const int c0 = *it;
       if (corner_node_[c0] >= 0) continue;
+      if (!duplicate_of_.empty() && duplicate_of_[corner_face_[c0]] >= 0) continue;  // see attach_duplicates
       // Rewind clockwise to the start of an open fan, or detect a closed one.
       int start = c0;
       bool open = false;
@@ -342,6 +378,115 @@ void Mesh::build_fans(const MeshOptions& options) {
 
 namespace dgpc {
 
+// === Coincident vertices: vertices of faces at exactly the position of a
+// lower-index one, found by hashing the coordinates' bits (-0 taken as +0).
+void Mesh::find_coincident_vertices(const MeshOptions& options) {
+  const int n = n_vertices();
+  auto used = [&](int v) { return vertex_corner_offsets_[v + 1] > vertex_corner_offsets_[v]; };
+  auto bits = [](double x) {
+    std::uint64_t b;
+    x += 0.0;  // -0.0 + 0.0 = +0.0
+    std::memcpy(&b, &x, sizeof b);
+    return b;
+  };
+  // splitmix64's finaliser: every input bit reaches the high bits used as the slot
+  // (coordinates like small integers have all-zero low mantissa bits).
+  auto mix = [](std::uint64_t h) {
+    h = (h ^ (h >> 30)) * 0xBF58476D1CE4E5B9ull;
+    h = (h ^ (h >> 27)) * 0x94D049BB133111EBull;
+    return h ^ (h >> 31);
+  };
+  int log_size = 4;
+  while ((size_t{1} << log_size) < 2 * static_cast<size_t>(n)) ++log_size;
+  const size_t size = size_t{1} << log_size;
+  std::vector<int> table(size, -1);
+  for (int v = 0; v < n; ++v) {
+    if (!used(v)) continue;
+    const glm::dvec3& p = positions_[v];
+    const std::uint64_t h = mix(mix(mix(bits(p.x)) ^ bits(p.y)) ^ bits(p.z));
+    for (size_t at = h >> (64 - log_size);; at = (at + 1) & (size - 1)) {
+      if (table[at] < 0) {
+        table[at] = v;
+        break;
+      }
+      if (positions_[table[at]] == p) {
+        if (options.strict)
+          throw InvalidInput("vertices " + std::to_string(table[at]) + " and " + std::to_string(v) +
+                             " coincide (same position)");
+        ++defects_.coincident_vertices;
+        break;
+      }
+    }
+  }
+}
+
+// === Duplicate faces: the same vertex cycle as a lower-index face, in either
+// direction. Faces are bucketed by their lowest vertex and compared as cycles
+// read from it, towards its lower neighbour.
+void Mesh::find_duplicate_faces(const MeshOptions& options) {
+  const int nf = n_faces();
+  std::vector<int> start(nf);
+  std::vector<signed char> dir(nf);
+  for (int f = 0; f < nf; ++f) {
+    const int b = face_offsets_[f], size = face_offsets_[f + 1] - b;
+    int s = 0;
+    for (int k = 1; k < size; ++k)
+      if (face_vertices_[b + k] < face_vertices_[b + s]) s = k;
+    start[f] = s;
+    dir[f] = face_vertices_[b + (s + 1) % size] < face_vertices_[b + (s + size - 1) % size] ? 1 : -1;
+  }
+  auto at = [&](int f, int k) {
+    const int b = face_offsets_[f], size = face_offsets_[f + 1] - b;
+    return face_vertices_[b + ((start[f] + dir[f] * k) % size + size) % size];
+  };
+  auto less = [&](int f, int g) {
+    const int sf = face_size(f), sg = face_size(g);
+    if (sf != sg) return sf < sg;
+    for (int k = 0; k < sf; ++k)
+      if (at(f, k) != at(g, k)) return at(f, k) < at(g, k);
+    return f < g;
+  };
+  std::vector<int> offsets, items;
+  bucket(nf, n_vertices(), [&](int f) { return at(f, 0); }, offsets, items);
+  for (int v = 0; v < n_vertices(); ++v) {
+    int* b = items.data() + offsets[v];
+    int* e = items.data() + offsets[v + 1];
+    if (e - b < 2) continue;
+    std::sort(b, e, less);
+    for (int* g = b + 1; g < e; ++g) {
+      const int kept = duplicate_of(g[-1]) >= 0 ? duplicate_of(g[-1]) : g[-1];
+      bool same = face_size(kept) == face_size(*g);
+      for (int k = 0; same && k < face_size(*g); ++k) same = at(kept, k) == at(*g, k);
+      if (!same) continue;
+      if (options.strict)
+        throw InvalidInput("face " + std::to_string(*g) + " duplicates face " + std::to_string(kept) +
+                           " (same vertices)");
+      if (duplicate_of_.empty()) duplicate_of_.assign(nf, -1);
+      duplicate_of_[*g] = kept;
+      ++defects_.duplicate_faces;
+    }
+  }
+}
+
+// Dropped duplicates: their corners take the kept copy's nodes, and their
+// orientation is the kept copy's (reversed if they run the other way).
+void Mesh::attach_duplicates() {
+  if (duplicate_of_.empty()) return;
+  for (int f = 0; f < n_faces(); ++f) {
+    const int kept = duplicate_of_[f];
+    if (kept < 0) continue;
+    for (int c = face_begin(f); c < face_end(f); ++c)
+      for (int k = face_begin(kept); k < face_end(kept); ++k)
+        if (face_vertices_[k] == face_vertices_[c]) corner_node_[c] = corner_node_[k];
+    // Same direction iff the successor of the first corner is the same vertex in both.
+    const int v0 = face_vertices_[face_begin(f)], v1 = face_vertices_[face_begin(f) + 1];
+    int k0 = face_begin(kept);
+    while (face_vertices_[k0] != v0) ++k0;
+    const bool reversed = face_vertices_[next_corner(k0)] != v1;
+    flipped_[f] = static_cast<std::uint8_t>(flipped_[kept] ^ reversed);
+  }
+}
+
 // === Per-node data the propagation reads directly: the longest face edge.
 void Mesh::measure_nodes() {
   const int nn = n_nodes();
@@ -350,7 +495,7 @@ void Mesh::measure_nodes() {
     // An edge between two faces once: its twin's corners are in the same fans.
     if (edge_twin_[c] >= 0 && edge_twin_[c] < c) continue;
     const int n = next_corner(c);
-    const double len = glm::length(positions_[face_vertices_[n]] - positions_[face_vertices_[c]]);
+    const double len = glm::length(internal_position(face_vertices_[n]) - internal_position(face_vertices_[c])) / scale_;
     double& a = node_max_edge_[corner_node_[c]];
     double& b = node_max_edge_[corner_node_[n]];
     a = std::max(a, len);
@@ -364,7 +509,8 @@ namespace dgpc {
 
 // === Non-convex faces: Section 4.2's per-face-edge update is exact for convex
 // polygons only (a chord between two corners may leave the face). Such faces
-// are split in their best-fit plane into convex pieces, once, here.
+// are split in their best-fit plane into convex pieces, once, here, in internal
+// units (a power-of-two scaling: the same split at any scale, no underflow).
 void Mesh::split_nonconvex_faces() {
   std::vector<glm::dvec2> flat;
   for (int f = 0; f < n_faces(); ++f) {
@@ -372,7 +518,7 @@ void Mesh::split_nonconvex_faces() {
     const detail::PolygonFrame frame = detail::polygon_frame_ccw(*this, f);
     if (frame.degenerate()) continue;
     flat.clear();
-    for (int c = face_begin(f); c < face_end(f); ++c) flat.push_back(frame.flat(positions_[face_vertices_[c]]));
+    for (int c = face_begin(f); c < face_end(f); ++c) flat.push_back(frame.flat(internal_position(face_vertices_[c])));
     detail::FaceSplit split;
     if (!detail::split_polygon(flat, split)) continue;
     if (face_split_index_.empty()) face_split_index_.assign(n_faces(), -1);

@@ -32,6 +32,22 @@ void Mesh::update_positions(const std::vector<int>& indices, const std::vector<g
   }
   for (size_t k = 0; k < indices.size(); ++k) positions_[indices[k]] = positions[k];
 
+  // === Internal units (Mesh::scale()): the moved vertices take the mesh's
+  // scale. A move that takes a coordinate beyond 2^64 in internal units (where
+  // the constructor would have scaled) makes the mesh choose its scale again
+  // from all positions, and every cache refresh (below).
+  bool rescale = false;
+  for (const glm::dvec3& p : positions)
+    rescale = rescale || std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) * scale_ > 0x1p64;
+  if (rescale) {
+    scale_ = 1.0;
+    scaled_.clear();
+    choose_scale();
+    measure_nodes();  // as a rebuild would, in the new units
+  } else if (!scaled_.empty()) {
+    for (const int v : indices) scaled_[v] = positions_[v] * scale_;
+  }
+
   // === Longest edge of every node on a moved vertex's faces (a superset of the
   // nodes with an edge to it), each measured once, again from its own fan.
   std::vector<int> nodes;
@@ -46,11 +62,12 @@ void Mesh::update_positions(const std::vector<int>& indices, const std::vector<g
     double longest = 0.0;
     for (int k = node_corner_offsets_[node]; k < node_corner_offsets_[node + 1]; ++k) {
       const int u = node_corners_[k];
-      const glm::dvec3& p = positions_[face_vertices_[u]];
-      longest = std::max({longest, glm::length(positions_[face_vertices_[next_corner(u)]] - p),
-                          glm::length(positions_[face_vertices_[prev_corner(u)]] - p)});
+      // As measure_nodes: internal units, then the caller's.
+      const glm::dvec3& p = internal_position(face_vertices_[u]);
+      longest = std::max({longest, glm::length(internal_position(face_vertices_[next_corner(u)]) - p),
+                          glm::length(internal_position(face_vertices_[prev_corner(u)]) - p)});
     }
-    node_max_edge_[node] = longest;
+    node_max_edge_[node] = longest / scale_;
   }
 
   // === Convex splits of the polygons at the moved vertices (split_nonconvex_faces,
@@ -68,7 +85,8 @@ void Mesh::update_positions(const std::vector<int>& indices, const std::vector<g
     bool is_split = false;
     if (!frame.degenerate()) {
       flat.clear();
-      for (int c = face_begin(f); c < face_end(f); ++c) flat.push_back(frame.flat(positions_[face_vertices_[c]]));
+      for (int c = face_begin(f); c < face_end(f); ++c)
+        flat.push_back(frame.flat(internal_position(face_vertices_[c])));
       is_split = detail::split_polygon(flat, split);
     }
     if (!is_split) {
@@ -87,6 +105,11 @@ void Mesh::update_positions(const std::vector<int>& indices, const std::vector<g
   // === The log caches read. It is dropped when it would outgrow the mesh; a
   // cache that has not caught up by then refreshes everything once.
   const size_t cap = std::max<size_t>(size_t{1} << 16, static_cast<size_t>(n_vertices()));
+  if (rescale) {  // every internal position changed: everyone refreshes
+    moved_base_ += moved_log_.size() + indices.size();
+    moved_log_.clear();
+    return;
+  }
   if (moved_log_.size() + indices.size() > cap) {
     moved_base_ += moved_log_.size();
     moved_log_.clear();

@@ -403,6 +403,36 @@ TEST(UpdatePositions, FacesTurningNonConvexAndBackAreSplitAsOnARebuild) {
   }
 }
 
+// Internal units (Mesh::scale()) follow a move: at 1e-300 and 1e59 the warmed
+// solver agrees bit for bit with a new mesh (the same scale), also where the
+// move makes quads non-convex; and a move far beyond the scale's range makes
+// the mesh choose its scale again, as a rebuild does.
+TEST(UpdatePositions, InternalUnitsFollowTheMove) {
+  for (const double s : {1e-300, 1e59}) {
+    SCOPED_TRACE("scale " + std::to_string(std::log10(s)));
+    Arrays a = transformed(quad_grid(6, 6), [s](const glm::dvec3& p) { return p * s; });
+    Mesh mesh = make_mesh(a);
+    GeodesicPolarSolver polar(mesh);
+    const Source source = Source::at_vertex(grid_vertex(6, 1, 1));
+    polar.compute(source);
+    const int v = grid_vertex(6, 3, 3);
+    for (const glm::dvec3& p : {glm::dvec3(3.9, 3.9, 0.0) * s, glm::dvec3(3.1, 2.9, 0.3) * s,
+                                glm::dvec3(2.0 * s, 1.0 * s, s < 1.0 ? 1e50 * s : 0.5 * s)}) {
+      mesh.update_positions({v}, {p});
+      a.positions[v] = p;
+      const Mesh rebuilt = make_mesh(a);
+      EXPECT_EQ(mesh.scale(), rebuilt.scale());
+      for (int f = 0; f < mesh.n_faces(); ++f)
+        EXPECT_EQ(mesh.face_split(f) != nullptr, rebuilt.face_split(f) != nullptr) << "face " << f;
+      for (int node = 0; node < mesh.n_nodes(); ++node)
+        EXPECT_EQ(mesh.node_max_edge(node), rebuilt.node_max_edge(node));
+      const PolarCoordinates p1 = polar.compute(source), p2 = geodesic_polar(rebuilt, source);
+      EXPECT_EQ(p1.distance, p2.distance);
+      EXPECT_EQ(p1.angle, p2.angle);
+    }
+  }
+}
+
 TEST(UpdatePositions, BadInputMovesNothing) {
   Mesh mesh = make_mesh(triangle_grid(3, 3));
   const glm::dvec3 before = mesh.position(5);

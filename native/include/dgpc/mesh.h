@@ -35,9 +35,13 @@ struct MeshDefects {
   int split_vertices = 0;     // vertices whose faces form several fans (bow-ties); split per fan
   int flipped_faces = 0;      // faces whose orientation disagreed with their neighbours
   int orientation_cuts = 0;   // edges cut because their piece is not orientable
+  int coincident_vertices = 0;  // vertices (of faces) at exactly the position of a lower-index one
+  int zero_length_edges = 0;    // edges whose two vertices coincide
+  int duplicate_faces = 0;      // faces with the vertex cycle of a lower-index face (either direction); dropped
 
   bool any() const {
-    return nonmanifold_edges + split_vertices + flipped_faces + orientation_cuts > 0;
+    return nonmanifold_edges + split_vertices + flipped_faces + orientation_cuts + coincident_vertices +
+               zero_length_edges + duplicate_faces > 0;
   }
 };
 
@@ -61,10 +65,15 @@ struct MeshDefects {
 /// whether face f runs against its piece's internal orientation. The piece takes
 /// the orientation of its lowest-index face.
 ///
+/// An exact duplicate of a face (the same vertex cycle, in either direction) is
+/// dropped from the adjacency: only the lowest-index copy joins edges and fans,
+/// so the copies do not cut each other's edges. The dropped face keeps its index
+/// and corners (as a face source, in UVs), its corners on the kept copy's nodes.
+///
 /// \throws InvalidInput naming the face or vertex for: offsets that are not a
 ///   valid CSR layout, a face with fewer than 3 vertices, a vertex index out of
 ///   range, a vertex repeated within a face, a non-finite coordinate or one
-///   beyond 1e60 (fourth powers of lengths must stay finite). With `options.strict`, also for each tolerated defect, naming
+///   beyond 1e60 (small coordinates have no bound: see scale()). With `options.strict`, also for each tolerated defect, naming
 ///   the edge or vertex.
 class Mesh {
  public:
@@ -107,6 +116,18 @@ class Mesh {
   const glm::dvec3& node_position(int node) const {
     return positions_[node < n_vertices() ? node : node_vertex_[node]];  // nodes past the vertices: split fans
   }
+
+  // === Internal units: the positions times scale(), a power of two that brings
+  // the largest coordinate into [0.5, 1) when it lies outside [2^-64, 2^64] (and
+  // is 1 otherwise). Exact, so that results are scale invariant: the solvers
+  // compute in these units, where no product of lengths under- or overflows.
+  double scale() const { return scale_; }
+  const glm::dvec3& internal_position(int v) const { return scaled_.empty() ? positions_[v] : scaled_[v]; }
+  const glm::dvec3& internal_node_position(int node) const {
+    return internal_position(node < n_vertices() ? node : node_vertex_[node]);
+  }
+  /// face_normal(f) in internal units.
+  glm::dvec3 internal_face_normal(int f) const;
   /// The fan's corners, counter-clockwise in the internal orientation. An open
   /// fan starts at the corner whose clockwise side is a boundary.
   const int* node_corners_begin(int node) const { return node_corners_.data() + node_corner_offsets_[node]; }
@@ -118,6 +139,8 @@ class Mesh {
   bool node_is_boundary(int node) const { return node_boundary_[node] != 0; }
 
   const MeshDefects& defects() const { return defects_; }
+  /// The kept copy of face f if f is a dropped duplicate, else -1.
+  int duplicate_of(int f) const { return duplicate_of_.empty() ? -1 : duplicate_of_[f]; }
 
   /// Newell normal of face f, unnormalised, in the internal orientation
   /// (its length is twice the area for planar faces).
@@ -144,7 +167,11 @@ class Mesh {
 
  private:
   void validate_input() const;
+  void choose_scale();
   void build_corner_tables();
+  void find_coincident_vertices(const MeshOptions& options);
+  void find_duplicate_faces(const MeshOptions& options);
+  void attach_duplicates();
   void match_edges(const MeshOptions& options);
   void orient_pieces(const MeshOptions& options);
   void build_fans(const MeshOptions& options);
@@ -169,6 +196,9 @@ class Mesh {
   std::vector<double> node_max_edge_;
   std::vector<int> face_split_index_;  // per face: index into face_splits_, or -1; empty when none is split
   std::vector<detail::FaceSplit> face_splits_;
+  std::vector<int> duplicate_of_;  // per face, the kept copy or -1; empty when there are no duplicates
+  double scale_ = 1.0;
+  std::vector<glm::dvec3> scaled_;  // positions in internal units; empty when scale_ == 1
 
   MeshDefects defects_;
 
