@@ -50,11 +50,10 @@ stage "pytest ok"
 # build-asan/corpus, findings to build-asan/fuzz-findings. First each target runs
 # once over the reproducers of fixed findings in fuzz/findings/TARGET (so they stay
 # fixed; open ones wait in fuzz/findings/open/TARGET, moved up when fixed).
-# Targets in KNOWN_FINDINGS have an open finding that 60 s of fuzzing finds every
-# time (issue 9 item 3: the OFF header counts are not checked against the file
-# size, fuzz/findings/open/read_off): their findings are printed but do not fail
-# the stage. Empty it once that is fixed.
-known_findings=${KNOWN_FINDINGS-read_off}
+# Targets named in KNOWN_FINDINGS (empty: none is open now) print their findings
+# without failing the stage, for a target with an open finding that fuzzing finds
+# every time.
+known_findings=${KNOWN_FINDINGS-}
 fuzz_failed=0
 fuzz_target() {  # fuzz_target NAME: regression run, then fuzzing; returns libFuzzer's status
   local target=$1 binary="$build/fuzz/fuzz_$1" status=0
