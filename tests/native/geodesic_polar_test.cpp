@@ -274,6 +274,54 @@ TEST(HingeSource, FoldedGridIsExactFromTheFold) {
   }
 }
 
+TEST(HingeSource, NonPlanarQuadSeedsAreNotShortenedBeyondIt) {
+  // An edge source s on a non-planar quad (corner v2 lifted by h), with a planar
+  // strip beyond its far edge v3-v2 folded back over the quad, so the straight
+  // line to a strip vertex w is far shorter than any path on the surface.
+  // Whatever surface spans the quad, a path from s to w crosses the segment
+  // [v3, v2] at some p and is at least |s - p| + |p - w| long (straight lines;
+  // the strip is planar and convex): r(w) may not undercut that bound. (It meets
+  // it here: the fan of segments from s over [v3, v2] unfolds with the strip.)
+  // Seeds measured in the quad's plane, shorter than in space, carry their
+  // shortfall into the strip, where the clamp r >= |w - s| does not reach it.
+  const double h = 0.8;
+  const glm::dvec3 v0(0, 0, 0), v1(1, 0, 0), v2(1, 1, h), v3(0, 1, 0);
+  const glm::dvec3 along = glm::normalize(v2 - v3);
+  glm::dvec3 dir(0, -0.6, 1);  // up and back over the quad, across v3-v2
+  dir = glm::normalize(dir - glm::dot(dir, along) * along);
+  // Strip vertices: 4 = v3 + dir, 5 = v2 + dir, 6 = v3 + 2 dir, 7 = v2 + 2 dir.
+  const Mesh mesh({v0, v1, v2, v3, v3 + dir, v2 + dir, v3 + 2.0 * dir, v2 + 2.0 * dir}, {0, 4, 7, 10, 13, 16},
+                  {0, 1, 2, 3, 3, 2, 5, 3, 5, 4, 4, 5, 7, 4, 7, 6});
+  for (double t : {0.5, 0.2, 0.8}) {
+    SCOPED_TRACE("t = " + std::to_string(t));
+    const PolarCoordinates result = geodesic_polar(mesh, Source::on_edge(0, 1, t));
+    const glm::dvec3 s = (1 - t) * v0 + t * v1;
+    int strip_vertices = 0;
+    for (size_t i = 0; i < result.vertices.size(); ++i) {
+      const int w = result.vertices[i];
+      if (w < 4) continue;
+      ++strip_vertices;
+      const glm::dvec3 q = mesh.position(w);
+      auto through = [&](double a) {
+        const glm::dvec3 p = v3 + a * (v2 - v3);
+        return glm::length(p - s) + glm::length(q - p);
+      };
+      double lo = 0.0, hi = 1.0;  // the sum is convex in a: ternary search
+      for (int k = 0; k < 200; ++k) {
+        const double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
+        if (through(m1) < through(m2))
+          hi = m2;
+        else
+          lo = m1;
+      }
+      const double bound = through(0.5 * (lo + hi));
+      ASSERT_GT(bound, glm::length(q - s) + 0.5);  // the clamp alone cannot enforce it
+      EXPECT_GE(result.distance[i], bound - 1e-9) << "strip vertex " << w;
+    }
+    EXPECT_EQ(strip_vertices, 4);
+  }
+}
+
 // === Hemisphere: errors against the smooth sphere shrink under refinement.
 
 TEST(Hemisphere, ErrorsDecreaseUnderRefinement) {
