@@ -9,7 +9,6 @@ is written in Object Mode only, after everything that can fail has succeeded.
 
 from __future__ import annotations
 
-import contextlib
 import uuid
 from dataclasses import dataclass, field, replace
 
@@ -44,17 +43,7 @@ class Report:
 # === Object mode and arrays
 
 
-@contextlib.contextmanager
-def object_mode(obj):
-    """Object Mode for reads and writes; the mode the user was in afterwards."""
-    mode = obj.mode
-    if mode != "OBJECT":
-        bpy.ops.object.mode_set(mode="OBJECT")
-    try:
-        yield
-    finally:
-        if mode != "OBJECT" and obj.mode != mode:
-            bpy.ops.object.mode_set(mode=mode)
+object_mode = stamping.object_mode  # one rule for every stamp path (Dyntopo kept)
 
 
 @dataclass

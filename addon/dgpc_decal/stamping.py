@@ -5,6 +5,7 @@ message fit for the user; mesh data is only touched after everything that can
 fail without side effects has succeeded.
 """
 
+import contextlib
 from dataclasses import dataclass, replace
 
 import bpy
@@ -61,25 +62,31 @@ def stamp_object(obj, request: StampRequest, context=None) -> StampReport:
         raise ValueError("no active mesh object")
     if not request.uv_layer:
         raise ValueError("the UV layer name is empty")
-    mode = obj.mode
-    was_edit = mode == "EDIT"
+    was_edit = obj.mode == "EDIT"
     vertex = request.vertex
     if was_edit and vertex is None:
         vertex = _edit_mode_vertex(obj)
-    # Sculpt Mode with dynamic topology: leaving the mode ends Dyntopo, and coming
-    # back turns it on again only in some versions (it finds the decal's layers).
+    with object_mode(obj):
+        return _stamp(obj, request, vertex, was_edit, context)
+
+
+@contextlib.contextmanager
+def object_mode(obj):
+    """Object Mode for reads and writes (Edit and Sculpt Mode data live elsewhere;
+    one switch writes them back to the mesh), and the mode the user was in
+    afterwards. Sculpt Mode with dynamic topology: leaving the mode ends Dyntopo,
+    and coming back turns it on again only in some versions, so it is restored."""
+    mode = obj.mode
     dyntopo = mode == "SCULPT" and obj.use_dynamic_topology_sculpting
     if mode != "OBJECT":
-        # Edit (and Sculpt) Mode data lives elsewhere; one switch writes it back to
-        # the mesh (Blender needs that anyway before mesh arrays can be read or written).
         bpy.ops.object.mode_set(mode="OBJECT")
     try:
-        return _stamp(obj, request, vertex, was_edit, context)
+        yield
     finally:
-        if mode != "OBJECT":
+        if mode != "OBJECT" and obj.mode != mode:
             bpy.ops.object.mode_set(mode=mode)
-            if dyntopo and not obj.use_dynamic_topology_sculpting:
-                bpy.ops.sculpt.dynamic_topology_toggle()
+        if dyntopo and not obj.use_dynamic_topology_sculpting:
+            bpy.ops.sculpt.dynamic_topology_toggle()
 
 
 def _stamp(obj, request, vertex, was_edit, context) -> StampReport:
