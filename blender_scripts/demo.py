@@ -63,10 +63,14 @@ def main(argv):
     bpy.context.scene.world = world
     render.frame_object(suzanne, direction=(0.5, -1.0, 1.1))
     image = decal_image(os.path.join(out, "decal.png"))
-    print("demo:", stamp_decal.run_job({
+    job = stamp_decal.joblib.parse_job({
         "object": "Suzanne", "point": [0.0, -0.4, 2.0], "size": 0.9, "up": [0.0, 0.0, 1.0],
         "image": image, "output": os.path.join(out, "demo.blend"), "render": os.path.join(out, "demo.png"),
-    }))
+    }, 0)
+    record = stamp_decal.execute(job, None)  # the batch's one-job path, on the scene as it is
+    if record["status"] != "ok":
+        raise RuntimeError(f"demo: the stamp failed: {record['error']}")
+    print("demo:", record)
     render.render_png(suzanne, os.path.join(out, "demo_distortion.png"), engine="WORKBENCH")
     print(f"demo: wrote {out}/demo.blend, demo.png (Cycles) and demo_distortion.png (distortion view)")
 

@@ -97,6 +97,12 @@ if(DGPC_BUILD_PYTHON)
   endif()
   set_tests_properties(${_blender_tests} PROPERTIES ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon"
     TIMEOUT 600)
+  # The main job (scripts/run.sh) end to end in Debian's Blender: Suzanne stamped,
+  # saved and rendered with Cycles; demo.py fails when the stamp reports a failure.
+  add_test(NAME blender_demo_3x COMMAND ${DGPC_BLENDER} -b --factory-startup --python-exit-code 1
+    --python ${PROJECT_SOURCE_DIR}/blender_scripts/demo.py -- ${CMAKE_BINARY_DIR}/demo_out)
+  set_tests_properties(blender_demo_3x PROPERTIES ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon"
+    TIMEOUT 600)
   # Live placement in Blender 3.4's real GUI, under Xvfb with Mesa's software OpenGL,
   # driven by simulated events (mouse moves, wheel, clicks, Esc); exits 0 when every check passed.
   find_program(DGPC_XVFB_RUN xvfb-run)
