@@ -3,20 +3,7 @@
 # on a planar grid, error exits and defect reports. Usage: cli_test.sh PATH/TO/dgpc
 set -u
 dgpc=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-passes=0
-check() {  # check NAME COMMAND...: the command must succeed
-  local name=$1
-  shift
-  if "$@"; then
-    passes=$((passes + 1))
-  else
-    echo "FAIL: $name" >&2
-    failures=$((failures + 1))
-  fi
-}
+source "$(dirname "$0")/check_lib.sh"  # tmp, check
 
 # A 6x6 unit triangle grid in z = 0 (OBJ, 1-based, with a vt record to ignore),
 # and the same as OFF with a quad in place of two triangles.

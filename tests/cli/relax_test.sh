@@ -5,20 +5,7 @@
 # Usage: relax_test.sh PATH/TO/dgpc
 set -u
 dgpc=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-passes=0
-check() {  # check NAME COMMAND...: the command must succeed
-  local name=$1
-  shift
-  if "$@"; then
-    passes=$((passes + 1))
-  else
-    echo "FAIL: $name" >&2
-    failures=$((failures + 1))
-  fi
-}
+source "$(dirname "$0")/check_lib.sh"  # tmp, check
 
 # A 12x12 triangle grid in z = 0, interior vertices jittered by up to 0.3
 # (a fixed linear congruential sequence), and the same grid unjittered, as OBJ;

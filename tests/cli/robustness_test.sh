@@ -3,20 +3,7 @@
 # reproducers. Usage: robustness_test.sh PATH/TO/dgpc
 set -u
 dgpc=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-passes=0
-check() {  # check NAME COMMAND...: the command must succeed
-  local name=$1
-  shift
-  if "$@"; then
-    passes=$((passes + 1))
-  else
-    echo "FAIL: $name" >&2
-    failures=$((failures + 1))
-  fi
-}
+source "$(dirname "$0")/check_lib.sh"  # tmp, check
 expect_error() {  # expect_error NAME CODE NEEDLE ARGS...
   local name=$1 code=$2 needle=$3
   shift 3
