@@ -100,27 +100,37 @@ dgpc::Mesh load(const std::string& path, bool strict) {
                     options);
 }
 
+// --vertex K | --edge A B T | --face F X Y Z: reads the source `opt` names into
+// `source` (exactly one may be given) and returns true, or returns false for any
+// other option.
+bool source_option(Args& args, const std::string& opt, std::optional<dgpc::Source>& source) {
+  std::optional<dgpc::Source> s;
+  if (opt == "--vertex") {
+    s = dgpc::Source::at_vertex(args.integer(opt));
+  } else if (opt == "--edge") {
+    const int a = args.integer(opt), b = args.integer(opt);
+    s = dgpc::Source::on_edge(a, b, args.number(opt));
+  } else if (opt == "--face") {
+    const int f = args.integer(opt);
+    const double x = args.number(opt), y = args.number(opt), z = args.number(opt);
+    s = dgpc::Source::on_face(f, {x, y, z});
+  } else {
+    return false;
+  }
+  if (source) throw UsageError{"give exactly one of --vertex, --edge, --face"};
+  source = s;
+  return true;
+}
+
 int run_polar(Args& args) {
   const std::string path = args.next("MESH");
   std::optional<dgpc::Source> source;
   dgpc::GeodesicPolarOptions options;
   int repeat = 1;
   bool strict = false;
-  auto set_source = [&](const dgpc::Source& s) {
-    if (source) throw UsageError{"give exactly one of --vertex, --edge, --face"};
-    source = s;
-  };
   while (!args.done()) {
     const std::string opt = args.next("option");
-    if (opt == "--vertex") {
-      set_source(dgpc::Source::at_vertex(args.integer(opt)));
-    } else if (opt == "--edge") {
-      const int a = args.integer(opt), b = args.integer(opt);
-      set_source(dgpc::Source::on_edge(a, b, args.number(opt)));
-    } else if (opt == "--face") {
-      const int f = args.integer(opt);
-      const double x = args.number(opt), y = args.number(opt), z = args.number(opt);
-      set_source(dgpc::Source::on_face(f, {x, y, z}));
+    if (source_option(args, opt, source)) {
     } else if (opt == "--direction") {
       const double x = args.number(opt), y = args.number(opt), z = args.number(opt);
       options.direction = glm::dvec3(x, y, z);
@@ -224,21 +234,9 @@ int run_relax(Args& args) {
   dgpc::RelaxOptions options;
   bool has_radius = false;
   std::string output;
-  auto set_source = [&](const dgpc::Source& s) {
-    if (source) throw UsageError{"give exactly one of --vertex, --edge, --face"};
-    source = s;
-  };
   while (!args.done()) {
     const std::string opt = args.next("option");
-    if (opt == "--vertex") {
-      set_source(dgpc::Source::at_vertex(args.integer(opt)));
-    } else if (opt == "--edge") {
-      const int a = args.integer(opt), b = args.integer(opt);
-      set_source(dgpc::Source::on_edge(a, b, args.number(opt)));
-    } else if (opt == "--face") {
-      const int f = args.integer(opt);
-      const double x = args.number(opt), y = args.number(opt), z = args.number(opt);
-      set_source(dgpc::Source::on_face(f, {x, y, z}));
+    if (source_option(args, opt, source)) {
     } else if (opt == "--radius") {
       options.radius = args.number(opt);
       has_radius = true;
