@@ -10,7 +10,7 @@ Mesh-decal objects get a material of their own (decal_object_material).
 
 import bpy
 
-from . import bl_compat
+from . import bl_compat, material
 
 GROUP_PREFIX = "DGPC Decal "
 NODE_PREFIX = "DGPC Decal "
@@ -93,25 +93,10 @@ def _is_decal_node(node) -> bool:
 
 
 def own_materials(obj) -> list:
-    """The object's materials, made its own: a slot without one gets one, a material shared
-    with other objects is copied (they lack the decal layers), a material without nodes gets them."""
-    if not obj.material_slots:
-        obj.data.materials.append(bpy.data.materials.new(f"{obj.name} Base"))
-    materials = []
-    for slot in obj.material_slots:
-        mat = slot.material
-        if mat is None:
-            mat = slot.material = bpy.data.materials.new(f"{obj.name} Base")
-        elif mat.users > 1 and not any(_is_decal_node(n) for n in (mat.node_tree.nodes if mat.node_tree else ())):
-            mat = slot.material = mat.copy()
-        colour = tuple(mat.diffuse_color)
-        if bl_compat.ensure_node_tree(mat):
-            principled = next((n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"), None)
-            if principled is not None:
-                principled.inputs["Base Color"].default_value = colour
-        if mat not in materials:
-            materials.append(mat)
-    return materials
+    """The object's materials, made its own (material.own_materials); a shared material
+    that already holds decal groups was made this object's for them, and is kept."""
+    return material.own_materials(
+        obj, already_own=lambda mat: any(_is_decal_node(n) for n in (mat.node_tree.nodes if mat.node_tree else ())))
 
 
 def _base_socket(tree, output):

@@ -34,27 +34,37 @@ def _decal_node(tree, uv_layer: str, role: str):
     return next((n for n in tree.nodes if n.get(TAG) == tag), None) or tree.nodes.get(f"DGPC {uv_layer} {role}")
 
 
+def own_materials(obj, already_own=lambda mat: False) -> list:
+    """The object's materials (each once, in slot order), made its own: a slot without
+    one gets one; a material shared with other objects, which lack the decal's UV
+    map, is copied rather than changed (unless `already_own(mat)`); a material
+    without nodes gets them, keeping the look it had."""
+    if not obj.material_slots:
+        obj.data.materials.append(bpy.data.materials.new(f"{obj.name} Base"))
+    materials = []
+    for slot in obj.material_slots:
+        mat = slot.material
+        if mat is None:
+            mat = slot.material = bpy.data.materials.new(f"{obj.name} Base")
+        elif mat.users > 1 and not already_own(mat):
+            mat = slot.material = mat.copy()
+        colour = tuple(mat.diffuse_color)
+        if bl_compat.ensure_node_tree(mat):
+            principled = next((n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"), None)
+            if principled is not None:
+                principled.inputs["Base Color"].default_value = colour
+        if mat not in materials:
+            materials.append(mat)
+    return materials
+
+
 def add_decal_layer(obj, image, uv_layer: str) -> list:
     """Mix `image` (a bpy.types.Image) over every material of `obj`, read through
     `uv_layer`. A material without nodes gets them; an object without material gets
     one. Re-stamping the same layer reuses its nodes. Returns the materials touched."""
     check_uv_layer(uv_layer)
-    if not obj.material_slots:
-        obj.data.materials.append(bpy.data.materials.new(f"{obj.name} Base"))
     touched = []
-    for slot in obj.material_slots:
-        mat = slot.material
-        if mat is None:
-            mat = slot.material = bpy.data.materials.new(f"{obj.name} Base")
-        elif mat.users > 1:
-            # Shared with other objects, which lack the decal's UV map: give this
-            # object its own copy rather than change theirs.
-            mat = slot.material = mat.copy()
-        colour = tuple(mat.diffuse_color)
-        if bl_compat.ensure_node_tree(mat):
-            principled = next((n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"), None)
-            if principled is not None:  # keep the look the material had without nodes
-                principled.inputs["Base Color"].default_value = colour
+    for mat in own_materials(obj):
         tree = mat.node_tree
         prefix = f"DGPC {uv_layer} "
         tex = _decal_node(tree, uv_layer, "Image")
