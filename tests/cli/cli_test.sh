@@ -3,7 +3,7 @@
 # on a planar grid, error exits and defect reports. Usage: cli_test.sh PATH/TO/dgpc
 set -u
 dgpc=$1
-source "$(dirname "$0")/check_lib.sh"  # tmp, check
+source "$(dirname "$0")/check_lib.sh"  # tmp, check, expect_error
 
 # A 6x6 unit triangle grid in z = 0 (OBJ, 1-based, with a vt record to ignore),
 # and the same as OFF with a quad in place of two triangles.
@@ -60,15 +60,6 @@ check "face source with direction: theta from +y" polar_ok 0.6 0.3 1.57079632679
 check "OFF quad: diagonal r = sqrt 2" grep -q $'^2\t1.4142135623730951\t0.78539816339744' "$tmp/out"
 
 # --- errors: non-zero exit and a single line naming the problem.
-expect_error() {  # expect_error NAME CODE NEEDLE ARGS...
-  local name=$1 code=$2 needle=$3
-  shift 3
-  "$dgpc" "$@" > /dev/null 2> "$tmp/err"
-  local rc=$?
-  check "$name: exit $code" test "$rc" -eq "$code"
-  check "$name: one line" test "$(wc -l < "$tmp/err")" -eq 1
-  check "$name: names the problem" grep -qF -- "$needle" "$tmp/err"
-}
 expect_error "no source" 2 "give one of --vertex" polar "$tmp/grid.obj"
 expect_error "two sources" 2 "exactly one of" polar "$tmp/grid.obj" --vertex 1 --vertex 2
 expect_error "bad number" 2 "--radius expects a number" polar "$tmp/grid.obj" --vertex 1 --radius abc

@@ -5,7 +5,7 @@
 # Usage: relax_test.sh PATH/TO/dgpc
 set -u
 dgpc=$1
-source "$(dirname "$0")/check_lib.sh"  # tmp, check
+source "$(dirname "$0")/check_lib.sh"  # tmp, check, expect_error
 
 # A 12x12 triangle grid in z = 0, interior vertices jittered by up to 0.3
 # (a fixed linear congruential sequence), and the same grid unjittered, as OBJ;
@@ -82,15 +82,6 @@ check "OFF faces kept" diff <(tail -n 49 "$tmp/quads.off") <(tail -n 49 "$tmp/q.
 check "OFF stats" grep -Eq '^moved=[0-9]+ kept=' <(tail -n 1 "$tmp/err")
 
 # --- errors: non-zero exit and one line naming the problem
-expect_error() {  # expect_error NAME CODE NEEDLE ARGS...
-  local name=$1 code=$2 needle=$3
-  shift 3
-  "$dgpc" "$@" > /dev/null 2> "$tmp/err"
-  local rc=$?
-  check "$name: exit $code" test "$rc" -eq "$code"
-  check "$name: one line" test "$(wc -l < "$tmp/err")" -eq 1
-  check "$name: names the problem" grep -qF -- "$needle" "$tmp/err"
-}
 j="$tmp/jitter.obj"
 o="$tmp/e.obj"
 expect_error "no radius" 2 "relax needs --radius" relax "$j" --vertex 1 --output "$o"

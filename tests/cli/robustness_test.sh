@@ -3,16 +3,7 @@
 # reproducers. Usage: robustness_test.sh PATH/TO/dgpc
 set -u
 dgpc=$1
-source "$(dirname "$0")/check_lib.sh"  # tmp, check
-expect_error() {  # expect_error NAME CODE NEEDLE ARGS...
-  local name=$1 code=$2 needle=$3
-  shift 3
-  timeout 20 "$dgpc" "$@" > /dev/null 2> "$tmp/err"
-  local rc=$?
-  check "$name: exit $code" test "$rc" -eq "$code"
-  check "$name: one line" test "$(wc -l < "$tmp/err")" -eq 1
-  check "$name: names the problem" grep -qF -- "$needle" "$tmp/err"
-}
+source "$(dirname "$0")/check_lib.sh"  # tmp, check, expect_error
 
 # --- The near-hang: 8 vertices, 49M pops (10.8 s) before the work bound of 54 pops per node.
 printf 'v -1 0 -1\nv 1 1 0\nv -1 0 0\nv 1 1 -1\nv -1 1 -1\nv -1 0 0\nv 1 1 -1\nv -1 1 -1\n' > "$tmp/hang.obj"
