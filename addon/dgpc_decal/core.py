@@ -149,6 +149,7 @@ class _Entry:
             self.vertex_angle = np.zeros(n, dtype=np.float32)
             self.mesh = building.result()
         self.strict = strict
+        self.checked = None  # the handed-over arrays last found equal to these
         self.solver = dgpc.Solver(self.mesh)
         self.last_corners = np.zeros(0, dtype=np.int64)
         self.last_vertices = np.zeros(0, dtype=np.int64)
@@ -168,8 +169,39 @@ class _Entry:
     def colors(self):
         if self.corner_color is None:
             self.corner_color = filled_rows(len(self.corner_uv), NEUTRAL)
-            self.last_color_corners = self.last_corners
+            self.last_color_corners = np.zeros(0, dtype=np.int64)  # a fresh buffer holds no decal
         return self.corner_color
+
+    # Full-size layers holding one decal, made from the buffers by resetting the last
+    # decal's rows and writing this one's: what a fresh OUTSIDE/NEUTRAL/UNREACHED
+    # array with the decal written into it holds, byte for byte, at the decal's cost
+    # (a fresh 64 MB array costs its page faults on every stamp). Each returns the
+    # buffer, valid until the next call; a caller writes it to Blender at once.
+
+    def uv_layer(self, corners, uv) -> np.ndarray:
+        """(C, 2) float32: OUTSIDE_UV, and `uv` at `corners`."""
+        words = row_words(self.corner_uv)
+        words[self.last_corners] = row_words(np.array([OUTSIDE_UV], np.float32))[0]
+        words[corners] = row_words(np.ascontiguousarray(uv, dtype=np.float32))
+        self.last_corners = np.array(corners, dtype=np.int64)  # a copy: the caller may reuse its array
+        return self.corner_uv
+
+    def color_layer(self, corners, colors) -> np.ndarray:
+        """(C, 4) float32: NEUTRAL, and `colors` (one row per corner) at `corners`."""
+        words = row_words(self.colors())
+        words[self.last_color_corners] = row_words(np.array([NEUTRAL], np.float32))[0]
+        words[corners] = row_words(np.ascontiguousarray(colors, dtype=np.float32))
+        self.last_color_corners = np.array(corners, dtype=np.int64)
+        return self.corner_color
+
+    def point_layers(self, vertices, distance, angle) -> tuple:
+        """(n,) float32 twice: UNREACHED_DISTANCE and 0, and `distance`, `angle` at `vertices`."""
+        self.vertex_distance[self.last_vertices] = UNREACHED_DISTANCE
+        self.vertex_angle[self.last_vertices] = 0.0
+        self.vertex_distance[vertices] = distance
+        self.vertex_angle[vertices] = angle
+        self.last_vertices = np.array(vertices, dtype=np.int64)
+        return self.vertex_distance, self.vertex_angle
 
 
 class MeshCache:
@@ -195,8 +227,11 @@ class MeshCache:
         its colour buffer too)."""
         key = (key, strict)
         entry = self._entries.pop(key, None)
-        if entry is None or not entry.arrays.same_as(arrays):
+        # Arrays handed over and found equal once are not compared again (one stamp
+        # asks for its entry several times).
+        if entry is None or not (entry.checked is arrays or entry.arrays.same_as(arrays)):
             entry = _Entry(arrays, strict, with_colors)
+        entry.checked = arrays if arrays.handed_over else None
         self._entries[key] = entry  # most recently used last
         while len(self._entries) > self.capacity:
             self._entries.pop(next(iter(self._entries)))
@@ -332,22 +367,12 @@ def stamp(cache: MeshCache, arrays: MeshArrays, base: BasePoint, settings: Stamp
     # Sparse update of the full-size buffers: reset the last stamp, write this one.
     # Rows are moved as single 8- or 16-byte words (row_words): fancy indexing
     # costs per element, and a row is one element that way.
-    row_words(entry.corner_uv)[entry.last_corners] = row_words(np.array([OUTSIDE_UV], np.float32))[0]
-    row_words(entry.corner_uv)[corners] = row_words(kept(uv).astype(np.float32))
-
+    entry.uv_layer(corners, kept(uv))
     corner_color = None
     if with_colors:
-        corner_color = entry.colors()
-        row_words(corner_color)[entry.last_color_corners] = row_words(np.array([NEUTRAL], np.float32))[0]
         face_colors = repeat_per_corner(distortion_colors(decal["sigma"], folded, inside), face_sizes)
-        row_words(corner_color)[corners] = row_words(kept(face_colors))
-        entry.last_color_corners = corners
-
-    entry.vertex_distance[entry.last_vertices] = UNREACHED_DISTANCE
-    entry.vertex_angle[entry.last_vertices] = 0.0
-    entry.vertex_distance[polar.vertices] = polar.distance
-    entry.vertex_angle[polar.vertices] = polar.angle
-    entry.last_corners, entry.last_vertices = corners, polar.vertices
+        corner_color = entry.color_layer(corners, kept(face_colors))
+    entry.point_layers(polar.vertices, polar.distance, polar.angle)
 
     sigma_inside = decal["sigma"][inside & ~folded]
     return StampResult(

@@ -224,16 +224,16 @@ def anchor_source(entry, arrays: core.MeshArrays, face: int, point, size: float)
 
 def source_face_point(source: dict, arrays: core.MeshArrays) -> tuple:
     """A (face, point) anchor for a resolved source."""
-    positions = np.asarray(arrays.positions, dtype=float)
+    positions = arrays.positions  # rows taken as float, not the whole array (24 MB at 1M vertices)
     face = int(source.get("face", -1))
     if source.get("kind") == "vertex" or ("vertex" in source and "point" not in source):
         v = int(source["vertex"])
-        point = positions[v]
+        point = np.asarray(positions[v], dtype=float)
         if face < 0:
             hits = np.flatnonzero(arrays.corner_vertices == v)
             face = int(np.searchsorted(arrays.face_offsets, hits[0], side="right") - 1) if len(hits) else -1
         return face, point
     if "edge" in source:
         a, b, t = source["edge"]
-        return face, (1.0 - t) * positions[a] + t * positions[b]
+        return face, (1.0 - t) * np.asarray(positions[a], dtype=float) + t * np.asarray(positions[b], dtype=float)
     return face, np.asarray(source["point"], dtype=float)

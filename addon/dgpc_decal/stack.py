@@ -67,8 +67,10 @@ class WorldMesh:
     def dir_to_local(self, d) -> np.ndarray:
         return np.array(self.matrix.to_3x3().inverted_safe() @ Vector(tuple(d)), dtype=float)
 
-    def entry(self):
-        return CACHE.get(self.world, False, self.key)
+    def entry(self, with_colors: bool = False):
+        """The cached native mesh; `with_colors`: a new one fills its colour buffer
+        while the mesh builds (else the first colour write makes it)."""
+        return CACHE.get(self.world, False, self.key, with_colors=with_colors)
 
 
 def world_mesh(obj) -> WorldMesh:
@@ -141,6 +143,10 @@ def read_uv(mesh, name: str) -> np.ndarray | None:
 
 
 def occupied_faces(uv: np.ndarray, face_offsets: np.ndarray) -> np.ndarray:
+    """Faces whose first corner is not OUTSIDE. Each UV row is compared as one 8-byte
+    word where the layout allows (5x faster at 1M faces; -1.0 has one bit pattern)."""
+    if uv.dtype == np.float32 and uv.ndim == 2 and uv.shape[1] == 2 and uv.flags.c_contiguous:
+        return core.row_words(uv)[face_offsets[:-1]] != core.row_words(OUTSIDE.reshape(1, 2))[0]
     first = uv[face_offsets[:-1]]
     return ~((first[:, 0] == OUTSIDE[0]) & (first[:, 1] == OUTSIDE[1]))
 
@@ -227,12 +233,12 @@ def unplace(obj, decal, wm: WorldMesh | None = None, keep_user_layer: bool = Fal
                     bpy.data.materials.remove(m)
         decal.decal_object = None
         return
+    if decal.user_layer and keep_user_layer:
+        return  # its layers (colours too) are written over at once, or the stale colour removed (place)
     _remove_attribute(mesh, colour_name(decal))
     if not decal.uv_layer or mesh.uv_layers.get(decal.uv_layer) is None:
         return
     if decal.user_layer:
-        if keep_user_layer:
-            return
         for name in (decal.uv_layer, *stamping.attribute_names(decal.uv_layer)[1:]):
             if name == decal.uv_layer:
                 mesh.uv_layers.remove(mesh.uv_layers[name])
@@ -249,12 +255,12 @@ def unplace(obj, decal, wm: WorldMesh | None = None, keep_user_layer: bool = Fal
         bl_mesh.write_uv(mesh, decal.uv_layer, uv)
 
 
-def _colours(patch, n_corners) -> np.ndarray:
-    colours = core.filled_rows(n_corners, core.NEUTRAL)
+def _colours(patch, entry) -> np.ndarray:
+    """The decal's colour attribute: NEUTRAL, and the patch's colours on its corners
+    (from the cache entry's buffer, updated where the last decal and this one are)."""
     inside = np.ones(len(patch.faces), dtype=bool)
     face_colours = core.distortion_colors(patch.sigma, patch.folded, inside)
-    colours[patch.corners] = core.repeat_per_corner(face_colours, patch.face_sizes)
-    return colours
+    return entry.color_layer(patch.corners, core.repeat_per_corner(face_colours, patch.face_sizes))
 
 
 def _write_layer(obj, decal, patch, wm: WorldMesh, occupied_by_layer: dict, make_active: bool) -> bool:
@@ -264,13 +270,9 @@ def _write_layer(obj, decal, patch, wm: WorldMesh, occupied_by_layer: dict, make
     n_corners = len(wm.local.corner_vertices)
     if decal.user_layer:
         names = stamping.attribute_names(decal.uv_layer)
-        uv = core.filled_rows(n_corners, core.OUTSIDE_UV)
-        uv[patch.corners] = patch.uv
-        bl_mesh.write_uv(mesh, decal.uv_layer, uv, make_active=make_active)
-        distance = np.full(len(wm.local.positions), core.UNREACHED_DISTANCE, dtype=np.float32)
-        angle = np.zeros(len(wm.local.positions), dtype=np.float32)
-        distance[patch.polar_vertices] = patch.polar_distance
-        angle[patch.polar_vertices] = patch.polar_angle
+        entry = wm.entry()  # its buffers, updated where the last decal and this one are
+        bl_mesh.write_uv(mesh, decal.uv_layer, entry.uv_layer(patch.corners, patch.uv), make_active=make_active)
+        distance, angle = entry.point_layers(patch.polar_vertices, patch.polar_distance, patch.polar_angle)
         bl_mesh.write_point_floats(mesh, names[1], distance)
         bl_mesh.write_point_floats(mesh, names[2], angle)
         decal.tile, decal.extent = 0, patch.extent
@@ -390,7 +392,7 @@ def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_lay
     if decal.kind == "LAYER":
         if decal.write_colors:
             name = colour_name(decal)
-            bl_mesh.write_corner_colors(mesh, name, _colours(patch, len(wm.local.corner_vertices)))
+            bl_mesh.write_corner_colors(mesh, name, _colours(patch, entry))
         else:
             _remove_attribute(mesh, colour_name(decal))  # a stale colour of this decal
     mesh.update()
@@ -479,7 +481,7 @@ def stamp(obj, decal_settings: dict, where: dict, make_active: bool = False, edi
     or {'vertex': k}). Returns (decal, report)."""
     with object_mode(obj):
         wm = world_mesh(obj)
-        entry = wm.entry()
+        entry = wm.entry(with_colors=bool(decal_settings.get("write_colors")))
         source = decal_compute.resolve_source(entry, **where)
         uv_layer = decal_settings.get("uv_layer") or ""
         if edit is None and uv_layer:

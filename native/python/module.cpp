@@ -40,8 +40,58 @@ py::array_t<double> vec3_array(const glm::dvec3& v) {
   return out;
 }
 
+// The arrays as the add-on reads them from Blender (C-contiguous int32 indices,
+// float32 or float64 (n, 3) positions): their buffers, copied into the mesh with
+// the GIL released, so that the thread that builds a mesh does not hold up the
+// others for the conversion. Anything else takes the checked conversions.
+struct RawMeshInput {
+  py::array positions, offsets, corners;  // held: the pointers below stay valid
+
+  static bool plain(const py::array& a) {  // C-contiguous and aligned (dtype().is() means native byte order)
+    constexpr int kAligned = py::detail::npy_api::NPY_ARRAY_ALIGNED_;
+    return (a.flags() & py::array::c_style) && (a.flags() & kAligned);
+  }
+  static bool plain_int32(const py::array& a) {
+    return a.ndim() == 1 && a.dtype().is(py::dtype::of<std::int32_t>()) && plain(a);
+  }
+
+  static std::optional<RawMeshInput> from(const py::object& p, const py::object& o, const py::object& c) {
+    if (!py::isinstance<py::array>(p) || !py::isinstance<py::array>(o) || !py::isinstance<py::array>(c))
+      return std::nullopt;
+    RawMeshInput in{py::reinterpret_borrow<py::array>(p), py::reinterpret_borrow<py::array>(o),
+                    py::reinterpret_borrow<py::array>(c)};
+    const py::array& xyz = in.positions;
+    const bool floats = xyz.dtype().is(py::dtype::of<float>()) || xyz.dtype().is(py::dtype::of<double>());
+    if (!floats || xyz.ndim() != 2 || xyz.shape(1) != 3 || !plain(xyz)) return std::nullopt;
+    if (!plain_int32(in.offsets) || !plain_int32(in.corners)) return std::nullopt;
+    return in;
+  }
+
+  // Call with the GIL released.
+  dgpc::Mesh build(bool strict) const {
+    const size_t n = static_cast<size_t>(positions.shape(0));
+    std::vector<glm::dvec3> xyz(n);
+    if (positions.itemsize() == sizeof(float)) {
+      const float* d = static_cast<const float*>(positions.data());
+      for (size_t v = 0; v < n; ++v) xyz[v] = {d[3 * v], d[3 * v + 1], d[3 * v + 2]};
+    } else {
+      const double* d = static_cast<const double*>(positions.data());
+      for (size_t v = 0; v < n; ++v) xyz[v] = {d[3 * v], d[3 * v + 1], d[3 * v + 2]};
+    }
+    const auto* ob = static_cast<const std::int32_t*>(offsets.data());
+    const auto* cb = static_cast<const std::int32_t*>(corners.data());
+    std::vector<int> face_offsets(ob, ob + offsets.shape(0));
+    std::vector<int> face_vertices(cb, cb + corners.shape(0));
+    return dgpc::Mesh(std::move(xyz), std::move(face_offsets), std::move(face_vertices), dgpc::MeshOptions{strict});
+  }
+};
+
 dgpc::Mesh make_mesh(const py::object& positions_in, const py::object& face_offsets_in,
                      const py::object& face_vertices_in, bool strict) {
+  if (const std::optional<RawMeshInput> raw = RawMeshInput::from(positions_in, face_offsets_in, face_vertices_in)) {
+    py::gil_scoped_release release;
+    return raw->build(strict);
+  }
   std::vector<glm::dvec3> xyz = dgpc::python::to_positions(positions_in);
   std::vector<int> offsets = to_indices(face_offsets_in, "face_offsets");
   std::vector<int> corners = to_indices(face_vertices_in, "face_vertices");

@@ -399,19 +399,42 @@ void Mesh::find_coincident_vertices(const MeshOptions& options) {
   int log_size = 4;
   while ((size_t{1} << log_size) < 2 * static_cast<size_t>(n)) ++log_size;
   const size_t size = size_t{1} << log_size;
-  std::vector<int> table(size, -1);
+  // Slot entries are (tag << 32) | v, the tag being the hash's low 32 bits (the
+  // slot comes from its high bits): positions are compared only when tags agree,
+  // and equal positions have equal hashes. Slots are random reads of a large
+  // table, so each is prefetched kAhead vertices before it is probed.
+  constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  constexpr int kAhead = 16;
+  std::vector<std::uint64_t> table(size, kEmpty);
+  auto hash = [&](int v) {
+    const glm::dvec3& p = positions_[v];
+    return mix(mix(mix(bits(p.x)) ^ bits(p.y)) ^ bits(p.z));
+  };
+  std::uint64_t ahead[kAhead];
+  for (int v = 0; v < std::min(n, kAhead); ++v) {
+    ahead[v] = hash(v);
+    __builtin_prefetch(&table[ahead[v] >> (64 - log_size)]);
+  }
   for (int v = 0; v < n; ++v) {
+    const std::uint64_t h = ahead[v % kAhead];
+    if (v + kAhead < n) {
+      const std::uint64_t g = hash(v + kAhead);
+      ahead[v % kAhead] = g;
+      __builtin_prefetch(&table[g >> (64 - log_size)]);
+    }
     if (!used(v)) continue;
     const glm::dvec3& p = positions_[v];
-    const std::uint64_t h = mix(mix(mix(bits(p.x)) ^ bits(p.y)) ^ bits(p.z));
+    const std::uint64_t tag = h & 0xFFFFFFFFull;
     for (size_t at = h >> (64 - log_size);; at = (at + 1) & (size - 1)) {
-      if (table[at] < 0) {
-        table[at] = v;
+      const std::uint64_t entry = table[at];
+      if (entry == kEmpty) {
+        table[at] = (tag << 32) | static_cast<std::uint32_t>(v);
         break;
       }
-      if (positions_[table[at]] == p) {
+      const int other = static_cast<int>(entry & 0xFFFFFFFFull);
+      if ((entry >> 32) == tag && positions_[other] == p) {
         if (options.strict)
-          throw InvalidInput("vertices " + std::to_string(table[at]) + " and " + std::to_string(v) +
+          throw InvalidInput("vertices " + std::to_string(other) + " and " + std::to_string(v) +
                              " coincide (same position)");
         ++defects_.coincident_vertices;
         break;
@@ -507,6 +530,41 @@ void Mesh::measure_nodes() {
 
 namespace dgpc {
 
+// Whether face f turns left at every corner by far more than split_polygon's
+// tolerance, seen along the Newell normal N of its corners in the caller's order
+// (the normal of polygon_frame_ccw, which is the caller's order whether or not
+// the face is flipped): for each corner,
+// (u x v) . N > 1e-6 |u| |v| |N| with u, v its incoming and outgoing edges. In the
+// best-fit plane the turn is (u x v) . N / |N| up to rounding (the projection
+// drops only the components along N), and projected edges are no longer than u
+// and v: split_polygon would find no reflex corner and keep the face whole.
+// Squared, so that no square root is taken.
+bool Mesh::clearly_convex(int f) const {
+  const int b = face_begin(f), size = face_size(f);
+  constexpr int kMaxCorners = 8;  // larger faces take split_polygon's own test
+  if (size > kMaxCorners) return false;
+  glm::dvec3 q[kMaxCorners];  // each corner position read once, relative to the first (as newell())
+  const glm::dvec3& o = internal_position(face_vertices_[b]);
+  for (int k = 0; k < size; ++k) q[k] = internal_position(face_vertices_[b + k]) - o;
+  glm::dvec3 n(0.0);
+  for (int k = 0; k < size; ++k) {
+    const glm::dvec3& p = q[k];
+    const glm::dvec3& r = q[k + 1 < size ? k + 1 : 0];
+    n += glm::dvec3(p.y * r.z - p.z * r.y, p.z * r.x - p.x * r.z, p.x * r.y - p.y * r.x);
+  }
+  const double nn = glm::dot(n, n);
+  if (!(nn > 0.0)) return false;
+  constexpr double kMargin2 = 1e-12;  // (1e-6)^2
+  glm::dvec3 u = q[0] - q[size - 1];
+  for (int k = 0; k < size; ++k) {
+    const glm::dvec3 v = q[k + 1 < size ? k + 1 : 0] - q[k];
+    const double d = glm::dot(glm::cross(u, v), n);
+    if (!(d > 0.0) || d * d <= kMargin2 * glm::dot(u, u) * glm::dot(v, v) * nn) return false;
+    u = v;
+  }
+  return true;
+}
+
 // === Non-convex faces: Section 4.2's per-face-edge update is exact for convex
 // polygons only (a chord between two corners may leave the face). Such faces
 // are split in their best-fit plane into convex pieces, once, here, in internal
@@ -515,6 +573,7 @@ void Mesh::split_nonconvex_faces() {
   std::vector<glm::dvec2> flat;
   for (int f = 0; f < n_faces(); ++f) {
     if (face_size(f) < 4) continue;  // triangles are convex
+    if (clearly_convex(f)) continue;  // most faces of real meshes: no frame, no projection
     const detail::PolygonFrame frame = detail::polygon_frame_ccw(*this, f);
     if (frame.degenerate()) continue;
     flat.clear();

@@ -159,3 +159,51 @@ TEST(MeshDefects, NonOrientablePieceIsCut) {
 
 }  // namespace
 }  // namespace dgpc::test
+
+namespace dgpc::test {
+namespace {
+
+// A quad (0,0) (2,0) (1+t, 1) ... whose corner 2 turns by a relative `turn`
+// (left for turn > 0, right, i.e. reflex, for turn < 0), tilted out of the xy
+// plane so that no coordinate is special; with `reversed`, its corners run the
+// other way.
+Arrays nearly_straight_quad(double turn, bool reversed) {
+  // Corners 1, 2, 3 lie nearly on a line: 2 sits off the chord 1-3 by `turn`.
+  std::vector<glm::dvec3> flat = {{0, 0, 0}, {2, 0, 0}, {1.0 + turn, 1.0 + turn, 0}, {0, 2, 0}};
+  Arrays a;
+  for (const glm::dvec3& p : flat) a.positions.push_back({p.x, p.y * 0.8, p.y * 0.6 + 0.1 * p.x});
+  a.face_offsets = {0, 4};
+  a.face_vertices = reversed ? std::vector<int>{3, 2, 1, 0} : std::vector<int>{0, 1, 2, 3};
+  return a;
+}
+
+// The fast convexity test before the convex split may only spare faces that the
+// split would keep whole: faces a hair from convex either way take the full test.
+TEST(MeshNonConvex, NearlyStraightCornersAreSplitOnlyWhenReflex) {
+  for (const bool reversed : {false, true}) {
+    for (const double turn : {1e-2, 1e-7, 1e-9}) {
+      EXPECT_EQ(make_mesh(nearly_straight_quad(turn, reversed)).face_split(0), nullptr)
+          << "convex by " << turn << (reversed ? ", reversed" : "");
+      EXPECT_NE(make_mesh(nearly_straight_quad(-turn, reversed)).face_split(0), nullptr)
+          << "reflex by " << turn << (reversed ? ", reversed" : "");
+    }
+  }
+}
+
+// A face flipped to agree with its neighbour is split (or not) as it was given.
+TEST(MeshNonConvex, FlippedFacesKeepTheirSplit) {
+  for (const double turn : {1e-2, -1e-2, 1e-7, -1e-7}) {
+    Arrays a = nearly_straight_quad(turn, false);
+    // Face 0, a triangle on the quad's edge (0, 1) in the same direction, sets the
+    // orientation: the quad (face 1) is flipped.
+    a.positions.push_back({1.0, -1.0, 0.1});
+    a.face_offsets = {0, 3, 7};
+    a.face_vertices.insert(a.face_vertices.begin(), {0, 1, 4});
+    const Mesh mesh = make_mesh(a);
+    ASSERT_TRUE(mesh.is_flipped(1));
+    EXPECT_EQ(mesh.face_split(1) != nullptr, turn < 0) << "turn " << turn;
+  }
+}
+
+}  // namespace
+}  // namespace dgpc::test

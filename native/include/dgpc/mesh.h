@@ -177,6 +177,7 @@ class Mesh {
   void build_fans(const MeshOptions& options);
   void measure_nodes();
   void split_nonconvex_faces();
+  bool clearly_convex(int f) const;
 
   std::vector<glm::dvec3> positions_;
   std::vector<int> face_offsets_;
