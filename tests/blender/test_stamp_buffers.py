@@ -24,6 +24,10 @@ def wave_object(name, n=14, h=0.25):
 
 def layer_bytes(mesh, name):
     """The layer's values as raw 32-bit words (a bitwise comparison, NaN-safe)."""
+    if name in mesh.uv_layers:  # 3.4 lists UV maps apart from the attributes
+        out = np.empty(len(mesh.loops) * 2, dtype=np.float32)
+        mesh.uv_layers[name].data.foreach_get("uv", out)
+        return out.view(np.uint32)
     attr = mesh.attributes[name]
     key, width = {"FLOAT2": ("vector", 2), "FLOAT_COLOR": ("color", 4), "FLOAT": ("value", 1)}[attr.data_type]
     out = np.empty(len(attr.data) * width, dtype=np.float32)
