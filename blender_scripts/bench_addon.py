@@ -61,6 +61,8 @@ def wave_grid(n):
 
 
 def read_layer(mesh, name, key, width, dtype=np.float32):
+    if name in mesh.uv_layers:  # 3.4 lists UV maps apart from the attributes
+        return stack.read_uv(mesh, name).ravel()
     out = np.empty(len(mesh.attributes[name].data) * width, dtype=dtype)
     mesh.attributes[name].data.foreach_get(key, out)
     return out

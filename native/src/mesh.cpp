@@ -4,8 +4,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <string>
+#include <system_error>
+#include <thread>
 #include <utility>
 
 #include <glm/geometric.hpp>
@@ -37,6 +40,44 @@ void bucket(int count, int n_keys, Key key, std::vector<int>& offsets, std::vect
   for (int i = 0; i < count; ++i) items[fill[key(i)]++] = i;
 }
 
+// Meshes from this many corners on build in two threads (below, a thread costs
+// more than it spares).
+constexpr int kParallelCorners = 1 << 16;
+
+// a() here and b() on another thread when `parallel` (else one after the other).
+// An error of a() wins over one of b(), as it would in sequence.
+template <class A, class B>
+void in_parallel(bool parallel, A a, B b) {
+  if (!parallel) {
+    a();
+    b();
+    return;
+  }
+  std::exception_ptr b_error;
+  std::thread thread;
+  try {
+    thread = std::thread([&] {
+      try {
+        b();
+      } catch (...) {
+        b_error = std::current_exception();
+      }
+    });
+  } catch (const std::system_error&) {  // no thread to be had: in sequence
+    a();
+    b();
+    return;
+  }
+  try {
+    a();
+  } catch (...) {
+    thread.join();
+    throw;
+  }
+  thread.join();
+  if (b_error) std::rethrow_exception(b_error);
+}
+
 }  // namespace
 
 Mesh::Mesh(std::vector<glm::dvec3> positions, std::vector<int> face_offsets,
@@ -47,14 +88,23 @@ Mesh::Mesh(std::vector<glm::dvec3> positions, std::vector<int> face_offsets,
   validate_input();
   choose_scale();
   build_corner_tables();
-  find_coincident_vertices(options);
-  find_duplicate_faces(options);
+  // Each of a pair reads what came before and writes only its own results, so on
+  // large meshes the second runs on a thread of its own; errors come out as they
+  // would one after the other (the first's first).
+  const bool large = n_corners() >= kParallelCorners;
+  in_parallel(large, [&] { find_coincident_vertices(options); }, [&] { find_duplicate_faces(options); });
   match_edges(options);
   orient_pieces(options);
-  build_fans(options);
-  attach_duplicates();
-  measure_nodes();
-  split_nonconvex_faces();
+  // The convex split reads positions and orientations; attach_duplicates sets the
+  // orientation of dropped duplicates, whose split therefore waits for it.
+  in_parallel(
+      large, [&] { split_nonconvex_faces(false); },
+      [&] {
+        build_fans(options);
+        attach_duplicates();
+        measure_nodes();
+      });
+  split_nonconvex_faces(true);
 }
 
 namespace {
@@ -569,10 +619,12 @@ bool Mesh::clearly_convex(int f) const {
 // polygons only (a chord between two corners may leave the face). Such faces
 // are split in their best-fit plane into convex pieces, once, here, in internal
 // units (a power-of-two scaling: the same split at any scale, no underflow).
-void Mesh::split_nonconvex_faces() {
+void Mesh::split_nonconvex_faces(bool dropped_duplicates) {
+  if (dropped_duplicates && duplicate_of_.empty()) return;
   std::vector<glm::dvec2> flat;
   for (int f = 0; f < n_faces(); ++f) {
     if (face_size(f) < 4) continue;  // triangles are convex
+    if ((duplicate_of(f) >= 0) != dropped_duplicates) continue;  // the other pass's face
     if (clearly_convex(f)) continue;  // most faces of real meshes: no frame, no projection
     const detail::PolygonFrame frame = detail::polygon_frame_ccw(*this, f);
     if (frame.degenerate()) continue;

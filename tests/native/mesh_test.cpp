@@ -205,5 +205,50 @@ TEST(MeshNonConvex, FlippedFacesKeepTheirSplit) {
   }
 }
 
+// Large meshes build in two threads (mesh.cpp, in_parallel): the same defects,
+// splits and first error as a small mesh built in one. A 130 x 130 quad grid
+// (67,600 corners) gets an L-shaped hexagon beside it, a dropped duplicate of that
+// hexagon (split after the orientations are final), and a vertex at the position
+// of vertex 0.
+Arrays large_grid_with_defects() {
+  Arrays a = quad_grid(130, 130);
+  const int n = static_cast<int>(a.positions.size());
+  for (const glm::dvec3 p : {glm::dvec3{-3, 0, 0}, {-1, 0, 0}, {-1, 1, 0}, {-2, 1, 0}, {-2, 2, 0}, {-3, 2, 0}})
+    a.positions.push_back(p);
+  a.positions.push_back(a.positions[0]);  // coincides with vertex 0
+  a.positions.push_back({-1, -2, 0});
+  a.positions.push_back({-2, -2, 0});
+  const int corners = static_cast<int>(a.face_vertices.size());
+  for (int k = 0; k < 6; ++k) a.face_vertices.push_back(n + k);  // the L
+  for (int k = 0; k < 6; ++k) a.face_vertices.push_back(n + k);  // its duplicate
+  for (const int v : {n + 6, n + 7, n + 8}) a.face_vertices.push_back(v);
+  a.face_offsets.push_back(corners + 6);
+  a.face_offsets.push_back(corners + 12);
+  a.face_offsets.push_back(corners + 15);
+  return a;
+}
+
+TEST(MeshParallelBuild, LargeMeshesFindTheSameDefectsAndSplits) {
+  const Arrays a = large_grid_with_defects();
+  ASSERT_GE(a.face_vertices.size(), size_t{1} << 16);
+  const Mesh mesh = make_mesh(a);
+  EXPECT_EQ(mesh.defects().coincident_vertices, 1);
+  EXPECT_EQ(mesh.defects().duplicate_faces, 1);
+  const int l = mesh.n_faces() - 3;
+  EXPECT_EQ(mesh.duplicate_of(l + 1), l);
+  EXPECT_NE(mesh.face_split(l), nullptr);
+  EXPECT_NE(mesh.face_split(l + 1), nullptr);  // the dropped duplicate, split in the second pass
+  EXPECT_EQ(mesh.face_split(0), nullptr);
+  // Strict: the coincident vertex is reported, as the first of the pair in sequence.
+  MeshOptions strict;
+  strict.strict = true;
+  const int n = static_cast<int>(a.positions.size());
+  expect_invalid([&] { make_mesh(a, strict); }, "vertices 0 and " + std::to_string(n - 3) + " coincide");
+  // Without the coincidence, the duplicate face is what strict refuses.
+  Arrays b = a;
+  b.positions[n - 3] = {-1, -1, 0};
+  expect_invalid([&] { make_mesh(b, strict); }, "duplicates face " + std::to_string(l));
+}
+
 }  // namespace
 }  // namespace dgpc::test

@@ -176,7 +176,7 @@ class Mesh {
   void orient_pieces(const MeshOptions& options);
   void build_fans(const MeshOptions& options);
   void measure_nodes();
-  void split_nonconvex_faces();
+  void split_nonconvex_faces(bool dropped_duplicates);  // the dropped duplicates' faces, or all others
   bool clearly_convex(int f) const;
 
   std::vector<glm::dvec3> positions_;
