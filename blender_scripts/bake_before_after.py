@@ -84,7 +84,7 @@ def main(out_dir, size):
         glb = os.path.join(folder, "suzanne.glb")
         for o in bpy.context.view_layer.objects:
             o.select_set(o == obj)
-        bpy.ops.export_scene.gltf(filepath=glb, export_format="GLB", use_selection=True)
+        bpy.ops.export_scene.gltf(filepath=glb, export_format="GLB", use_selection=True, **bake.gltf_options())
         bpy.ops.wm.read_factory_settings(use_empty=True)
         bpy.ops.import_scene.gltf(filepath=glb)
         stage()

@@ -249,6 +249,8 @@ def export_gltf(obj, path: str):
     """The object alone, with Blender's bundled glTF exporter."""
     import addon_utils
 
+    from dgpc_decal import bake
+
     if not addon_utils.check("io_scene_gltf2")[1]:
         addon_utils.enable("io_scene_gltf2", default_set=False)
     folder = os.path.dirname(path)
@@ -259,7 +261,7 @@ def export_gltf(obj, path: str):
     obj.select_set(True)
     bpy.context.view_layer.objects.active = obj
     fmt = "GLB" if path.lower().endswith(".glb") else "GLTF_SEPARATE"
-    bpy.ops.export_scene.gltf(filepath=path, export_format=fmt, use_selection=True)
+    bpy.ops.export_scene.gltf(filepath=path, export_format=fmt, use_selection=True, **bake.gltf_options())
     print(f"stamp_decal: exported {obj.name} to {path}", flush=True)
 
 

@@ -167,21 +167,6 @@ def _new_image(name, size, channel):
     return image
 
 
-def _check_baked(image, channel):
-    """Refuse an image the bake left as cleared: Debian's Blender 3.4.1 runs Cycles' bake
-    to the end and writes nothing (every pass, even a plain emission plane)."""
-    if channel not in ("COLOR", "NORMAL"):
-        return
-    px = np.empty(len(image.pixels), dtype=np.float32)
-    image.pixels.foreach_get(px)
-    rgb = px.reshape(-1, 4)[:, :3]
-    cleared = 0.0 if channel == "COLOR" else rgb[0, 0]
-    if np.all(rgb == cleared) and (channel == "COLOR" or abs(cleared - 0.5) < 0.01):
-        raise ValueError(f"Cycles baked nothing into the {channel.lower()} image (Blender "
-                         f"{bpy.app.version_string.split()[0]}; Debian's 3.4.1 is known to): bake in Blender 4.x "
-                         "or 5.x, or check that the object has faces inside [0, 1] on the UV map")
-
-
 def _folder(folder: str) -> str:
     if folder.startswith("//") and not bpy.data.filepath:
         raise ValueError(f"folder '{folder}' is relative to the .blend file, which is not saved yet: save it "
@@ -308,6 +293,10 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
         scene.cycles.device = "CPU"
         saved["samples"] = scene.cycles.samples
         scene.cycles.samples = max(1, int(samples))
+        # A bake has nothing to denoise, and where Cycles is built without OpenImageDenoise
+        # (Debian's 3.4.1) a denoised bake silently writes zeros into every texel.
+        saved["denoising"] = scene.cycles.use_denoising
+        scene.cycles.use_denoising = False
         for o in selected:
             o.select_set(False)
         obj.select_set(True)
@@ -331,7 +320,6 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
                 raise ValueError(f"Cycles could not bake the {channel.lower()} channel")
             for slot, mat in zip(obj.material_slots, originals):
                 slot.material = mat
-            _check_baked(image, channel)
             file = bake_logic.file_path(path, obj.name, channel, os.path.exists, ours)
             image.filepath_raw = file
             image.file_format = "PNG"
@@ -363,6 +351,8 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
             scene.cycles.device = saved["device"]
         if "samples" in saved:
             scene.cycles.samples = saved["samples"]
+        if "denoising" in saved:
+            scene.cycles.use_denoising = saved["denoising"]
         if saved_uv[0]:
             mesh.uv_layers.active_index = mesh.uv_layers.find(saved_uv[0])
         if saved_uv[1]:
@@ -382,6 +372,15 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
         _remove_decal_layers(obj)
     return {"material": mat, "images": files, "warnings": warnings, "uv_map": uv_name,
             "seconds": time.perf_counter() - start}
+
+
+def gltf_options() -> dict:
+    """Keyword arguments for Blender's glTF exporter of a baked object: no vertex colours.
+    The stack's geodesic colour attributes are not part of the look; Blender 3.x's exporter
+    writes every colour attribute as COLOR_0, which importers multiply into the base colour
+    (4.x only writes those a material reads, and the baked material reads none)."""
+    props = bpy.ops.export_scene.gltf.get_rna_type().properties
+    return {"export_colors": False} if "export_colors" in props else {}
 
 
 class DGPC_OT_bake_decals(bpy.types.Operator):

@@ -157,12 +157,6 @@ def test_removing_the_last_decal_gives_the_bsdf_its_own_links_back(scene):
 
 # === Bake
 
-# Debian's Blender 3.4.1 runs Cycles' bake and writes nothing (a plain emission plane bakes
-# black): the bake refuses there (test_bake_on_a_blender_that_bakes_nothing_is_refused).
-BAKES = bpy.app.version >= (4, 0, 0)
-needs_bake = pytest.mark.skipif(not BAKES, reason="Debian's Blender 3.4.1 Cycles bakes nothing")
-
-
 def bake(tmp_path, **kwargs):
     kwargs.setdefault("size", 32)
     kwargs.setdefault("margin", 2)
@@ -170,7 +164,6 @@ def bake(tmp_path, **kwargs):
     return bpy.ops.dgpc.bake_decals("EXEC_DEFAULT", **kwargs)
 
 
-@needs_bake
 def test_bake_puts_each_channel_on_the_assets_uvs(scene, tmp_path):
     solid_image("Tilted", encoded(TILTED), data=True)
     obj, mat = channel_decal(scene, normal_image="Tilted", use_roughness=True, roughness=0.2, use_metallic=True,
@@ -206,7 +199,6 @@ def test_bake_puts_each_channel_on_the_assets_uvs(scene, tmp_path):
     assert obj.data.uv_layers["UVMap"].active_render
 
 
-@needs_bake
 def test_bake_never_overwrites_the_users_files_and_can_drop_the_decal_layers(scene, tmp_path):
     obj, mat = channel_decal(scene)
     mine = tmp_path / "Asset_color.png"
@@ -247,7 +239,6 @@ def test_bake_refuses_a_uv_map_that_stacks_faces_under_a_decal(scene, tmp_path):
         bake_module.bake_decals(obj, uv_map="DGPC Decals 1", size=16, folder=str(tmp_path))
 
 
-@needs_bake
 def test_bake_warns_about_stacked_faces_away_from_the_decals(scene, tmp_path):
     from dgpc_decal import bake as bake_module
 
@@ -261,14 +252,6 @@ def test_bake_warns_about_stacked_faces_away_from_the_decals(scene, tmp_path):
                 layer.data[li].uv = ((co.x - 1.75) * 0.5, co.y * 0.5)
     result = bake_module.bake_decals(obj, uv_map="UVMap", size=16, folder=str(tmp_path), channels={"COLOR"})
     assert any("6 faces away from the decals" in w for w in result["warnings"]), result["warnings"]
-
-
-@pytest.mark.skipif(BAKES, reason="this Blender bakes")
-def test_bake_on_a_blender_that_bakes_nothing_is_refused(scene, tmp_path):
-    obj, mat = channel_decal(scene)
-    with pytest.raises(RuntimeError, match="Cycles baked nothing"):
-        bake(tmp_path, channels={"COLOR"})
-    assert obj.material_slots[0].material == mat and os.listdir(tmp_path) == []
 
 
 # === The batch script: stamp, bake, export, read back
@@ -296,6 +279,14 @@ def uv_at(obj, uv_name, origin, direction):
     raise AssertionError("the hit point is in none of the face's triangles")
 
 
+def import_glb(path):
+    """Blender's bundled glTF importer. Debian's Blender 3.4.1 ships an importer that still
+    uses `np.bool`, which Debian's NumPy (1.24+) no longer has: give it the builtin back."""
+    if not hasattr(np, "bool"):
+        np.bool = bool
+    assert bpy.ops.import_scene.gltf(filepath=str(path)) == {"FINISHED"}
+
+
 def write_png(path, rgba, data=False):  # noqa: D103
     image = solid_image(os.path.basename(path), rgba, data=data)
     image.filepath_raw = path
@@ -309,7 +300,6 @@ CHEEK = ((0.45, -3.0, -0.1), (0.0, 1.0, 0.0))
 BACK = ((0.0, 3.0, 0.2), (0.0, -1.0, 0.0))
 
 
-@needs_bake
 def test_a_job_stamps_two_decals_on_suzanne_bakes_and_exports_a_glb_that_shows_them(scene, tmp_path):
     import json
     import sys
@@ -348,7 +338,7 @@ def test_a_job_stamps_two_decals_on_suzanne_bakes_and_exports_a_glb_that_shows_t
 
     # Read the .glb back with Blender's importer, in an empty scene.
     bpy.ops.wm.read_factory_settings(use_empty=True)
-    bpy.ops.import_scene.gltf(filepath=str(tmp_path / "suzanne.glb"))
+    import_glb(tmp_path / "suzanne.glb")
     imported = next(o for o in bpy.context.scene.objects if o.type == "MESH")
     mat = imported.material_slots[0].material
     bsdf = principled(mat)
@@ -391,7 +381,6 @@ def test_command_line_bake_options_are_checked(scene, capsys):
         assert message in capsys.readouterr().err
 
 
-@needs_bake
 def test_command_line_stamps_with_channels_bakes_and_exports(scene, tmp_path):
     stamp_decal = _stamp_decal_module()
     obj = grid_object(n=8, h=0.25, name="Grid")
@@ -540,7 +529,6 @@ def test_a_mesh_decal_object_takes_the_channels_on_its_own_uvs(scene):
     assert bsdf.inputs["Roughness"].default_value == pytest.approx(0.6)
 
 
-@needs_bake
 def test_the_reimported_glb_renders_like_the_live_stack(scene, tmp_path):
     obj, mat = _plane_scene()
     planar_uv(obj)
@@ -551,11 +539,13 @@ def test_the_reimported_glb_renders_like_the_live_stack(scene, tmp_path):
     live = _render(str(tmp_path / "live.png"), samples=128)  # another object: another noise, kept small
     assert bake(tmp_path, size=128) == {"FINISHED"}
     glb = str(tmp_path / "plane.glb")
-    bpy.ops.export_scene.gltf(filepath=glb, export_format="GLB", use_selection=True)
+    from dgpc_decal import bake as bake_module
+
+    bpy.ops.export_scene.gltf(filepath=glb, export_format="GLB", use_selection=True, **bake_module.gltf_options())
     _plane_scene()
     plane = bpy.data.objects["Plane"]
     bpy.data.objects.remove(plane)  # the stage only: the plane comes from the .glb
-    bpy.ops.import_scene.gltf(filepath=glb)
+    import_glb(glb)
     again = _render(str(tmp_path / "again.png"), samples=128)
     assert np.abs(live - again).mean() <= 2 / 255
     assert np.abs(live[12:20, 12:20] - again[12:20, 12:20]).mean() <= 2 / 255  # the decal's middle
