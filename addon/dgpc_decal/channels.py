@@ -8,14 +8,14 @@ per channel besides its Shader pair:
     Normal: out = normalize(in + f (decal - in)), the decal's normal from a Normal Map
             node on the decal's own UVs (MikkTSpace tangents from them)
 
-with f = the colour image's alpha x opacity (0 outside the decal, so every channel
-passes through there). A material whose surface output is a Principled BSDF gets
-the groups chained into that BSDF's inputs (after_restack) as soon as one decal of
-the stack carries a channel besides colour; its shader input is then left alone (a
-stack of colour decals keeps issue 10's Mix Shader chain). For any other material the group's Shader path (a Mix Shader over the
-material's shader) carries the decal, with its channels on the decal's own
-Principled BSDF, and material_warnings() names the channels that material cannot
-take into its own inputs.
+with f = the colour image's alpha x opacity (a normal-only decal, without a colour
+image: the normal map's alpha x opacity), 0 outside the decal, so every channel passes
+through there. A material whose surface output is a Principled BSDF gets the groups
+chained into that BSDF's inputs (after_restack), colour decals too; its shader input is
+then left alone. For any other material the group's Shader path (a Mix Shader over the
+material's shader) carries the decal, with its channels on the decal's own Principled
+BSDF, and material_warnings() names the channels that material cannot take into its own
+inputs.
 """
 
 import bpy
@@ -92,6 +92,12 @@ def active_channels(decal) -> list:
     return out
 
 
+def shows(decal) -> bool:
+    """Whether a layer decal shows in the material: it has a colour image, or a normal map
+    (a normal-only decal, masked by the normal map's alpha). Others are UVs only."""
+    return decal.image is not None or decal.normal_image is not None
+
+
 # === Sockets and nodes
 
 
@@ -165,8 +171,20 @@ def build_group_channels(group, decal) -> None:
     uv = nodes["Tile"].outputs["Vector"]            # the decal's UVs in [0, 1]
     shader = nodes["Shader"]                        # the decal's own Principled (Shader path)
     colour = nodes["Image"].outputs["Color"]
-    links.new(_mix(nodes, links, factor, gin.outputs["Base Color"], colour, True, "Color Mix"),
-              gout.inputs["Base Color"])
+    normal_tex = _texture(nodes, links, uv, decal.normal_image, "Normal", True) if decal.normal_image else None
+    if decal.image is not None:
+        links.new(_mix(nodes, links, factor, gin.outputs["Base Color"], colour, True, "Color Mix"),
+                  gout.inputs["Base Color"])
+        links.new(nodes["Image"].outputs["Alpha"], nodes["Opacity"].inputs[0])
+        links.new(nodes["Mix"].outputs[0], gout.inputs[0])
+    else:
+        # No colour image (a normal-only decal): the colour passes through, the mask is the
+        # normal map's alpha (CLIP: 0 outside the decal), and the shader path is the
+        # material's own shader (a non-Principled material cannot take the normal).
+        links.new(gin.outputs["Base Color"], gout.inputs["Base Color"])
+        if normal_tex is not None:
+            links.new(normal_tex.outputs["Alpha"], nodes["Opacity"].inputs[0])
+        links.new(gin.outputs[0], gout.inputs[0])
     for name, use, value, image in (("Roughness", decal.use_roughness, decal.roughness, decal.roughness_image),
                                     ("Metallic", decal.use_metallic, decal.metallic, decal.metallic_image)):
         if not use and image is None:
@@ -199,8 +217,8 @@ def build_group_channels(group, decal) -> None:
         shader.inputs["Emission Strength"].default_value = 1.0
     else:
         links.new(gin.outputs["Emission"], gout.inputs["Emission"])
-    if decal.normal_image is not None:
-        tex = _texture(nodes, links, uv, decal.normal_image, "Normal", True)
+    if normal_tex is not None:
+        tex = normal_tex
         normal_map = nodes.new("ShaderNodeNormalMap")
         normal_map.name = PREFIX + "Normal Map"
         normal_map.space = "TANGENT"
@@ -317,10 +335,8 @@ def after_restack(obj, wanted) -> None:
         principled = _principled_below(tree, output)
         if principled is None:
             continue
-        # A stack of colour decals only keeps the Mix Shader chain of issue 10; once a decal
-        # carries another channel, the BSDF takes every decal into its inputs.
-        extra = any(len(active_channels(d)) > 1 for d in wanted)
-        chain = [tree.nodes.get(decal_material.NODE_PREFIX + d.uid) for d in wanted] if extra else []
+        # Every decal, colour ones too, mixes into the BSDF's inputs (by its mask, in its group).
+        chain = [tree.nodes.get(decal_material.NODE_PREFIX + d.uid) for d in wanted]
         chain = [n for n in chain if n is not None]
         for name, _ in SOCKETS:
             target = principled.inputs[principled_input(name)]
@@ -374,8 +390,9 @@ def material_warnings(obj) -> list:
     (its surface is not a Principled BSDF): the decal's shader replaces it there."""
     from . import decal_material
 
-    decals = [d for d in obj.dgpc.decals if d.kind == "LAYER" and d.image is not None]
+    decals = [d for d in obj.dgpc.decals if d.kind == "LAYER" and shows(d)]
     extra = sorted({c for d in decals for c in active_channels(d)} - {"COLOR"}, key=CHANNELS.index)
+    hidden = [d.name for d in decals if d.image is None]
     out = []
     for slot in obj.material_slots:
         mat = slot.material
@@ -385,8 +402,10 @@ def material_warnings(obj) -> list:
             continue
         if extra and _principled_below(tree, output) is None:
             names = ", ".join(c.lower() for c in extra)
+            also = (f" (decals without a colour image do not show on it: {', '.join(hidden)})"
+                    if hidden else "")
             out.append(f"material '{mat.name}' has no Principled BSDF surface: it cannot take the decals' "
-                       f"{names} into its inputs; the decals' own shaders mix over it instead")
+                       f"{names} into its inputs; the decals' own shaders mix over it instead{also}")
     return out
 
 

@@ -111,7 +111,9 @@ def _base_socket(tree, output):
 def restack(obj, decals) -> None:
     """Chain the layer decals' groups over every material of `obj`, in list order, and
     drop group nodes of decals that are gone or live in mesh-decal objects."""
-    wanted = [d for d in decals if d.kind == "LAYER" and d.image is not None]  # no image: UVs only
+    from . import channels
+
+    wanted = [d for d in decals if d.kind == "LAYER" and channels.shows(d)]  # no image nor normal: UVs only
     if not wanted and not any(slot.material and slot.material.node_tree and
                               any(_is_decal_node(n) for n in slot.material.node_tree.nodes)
                               for slot in obj.material_slots):
@@ -139,9 +141,7 @@ def restack(obj, decals) -> None:
             below = node.outputs[0]
         if below is not None:
             tree.links.new(below, output.inputs["Surface"])
-    from . import channels  # Principled materials take the channels into their inputs (issue 12)
-
-    channels.after_restack(obj, wanted)
+    channels.after_restack(obj, wanted)  # Principled materials take the channels into their inputs
 
 
 def remove_group(uid: str) -> None:

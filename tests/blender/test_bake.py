@@ -145,14 +145,35 @@ def test_removing_the_last_decal_gives_the_bsdf_its_own_links_back(scene):
     assert stamp(size=0.5, image="Red") == {"FINISHED"}
     assert bsdf.inputs["Roughness"].links[0].from_node.name.startswith("DGPC Decal ")
     assert bpy.ops.dgpc.remove_decal(index=0) == {"FINISHED"}
-    # Colour decals only: the Mix Shader chain of issue 10, the BSDF's own inputs back.
-    assert bsdf.inputs["Roughness"].links[0].from_node == value
+    # A colour decal left: it passes the BSDF's own roughness source through its group.
+    top = bsdf.inputs["Roughness"].links[0].from_node
+    assert top.name.startswith("DGPC Decal ") and top.inputs["Roughness"].links[0].from_node.name == "DGPC Base Roughness"
     output = next(n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
-    assert output.inputs["Surface"].links[0].from_node.name.startswith("DGPC Decal ")
+    assert output.inputs["Surface"].links[0].from_node == bsdf
     assert bpy.ops.dgpc.remove_decal(index=0) == {"FINISHED"}
     assert bsdf.inputs["Roughness"].links[0].from_node == value
     assert not bsdf.inputs["Base Color"].is_linked and not bsdf.inputs["Normal"].is_linked
     assert not any(n.name.startswith("DGPC") for n in mat.node_tree.nodes)
+
+
+def test_colour_decals_on_a_principled_material_mix_into_its_base_color(scene):
+    obj, mat = channel_decal(scene)  # colour only
+    decal = obj.dgpc.decals[0]
+    group_node = mat.node_tree.nodes["DGPC Decal " + decal.uid]
+    bsdf = principled(mat)
+    assert bsdf.inputs["Base Color"].links[0].from_node == group_node
+    assert not group_node.inputs[0].is_linked  # no Mix Shader over the material's shader
+    output = next(n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    assert output.inputs["Surface"].links[0].from_node == bsdf
+    mix = group_node.node_tree.nodes["DGPC Ch Color Mix"]
+    assert mix.inputs[0].links[0].from_node.name == "Opacity"  # by the decal's alpha x opacity
+    assert channels_warnings(obj) == []
+
+
+def channels_warnings(obj):
+    from dgpc_decal import channels
+
+    return channels.material_warnings(obj)
 
 
 # === Bake
@@ -400,16 +421,16 @@ def test_command_line_stamps_with_channels_bakes_and_exports(scene, tmp_path):
 
 
 def test_a_channel_edited_on_the_record_updates_the_material(scene):
-    obj, mat = channel_decal(scene)  # colour only: the Mix Shader chain
+    obj, mat = channel_decal(scene)  # colour only: its roughness passes the material's through
     bsdf = principled(mat)
-    assert not bsdf.inputs["Roughness"].is_linked
     decal = obj.dgpc.decals[0]
-    decal.use_roughness = True  # as the panel's checkbox does
     group_node = mat.node_tree.nodes["DGPC Decal " + decal.uid]
+    assert "DGPC Ch Roughness Mix" not in group_node.node_tree.nodes
+    assert group_node.inputs["Roughness"].default_value == pytest.approx(0.8)  # the material's own value
+    decal.use_roughness = True  # as the panel's checkbox does
     assert bsdf.inputs["Roughness"].links[0].from_node == group_node
     assert "DGPC Ch Roughness Mix" in group_node.node_tree.nodes
     decal.use_roughness = False
-    assert not bsdf.inputs["Roughness"].is_linked
     assert "DGPC Ch Roughness Mix" not in group_node.node_tree.nodes
 
 
@@ -507,6 +528,24 @@ def test_a_normal_map_decal_renders_like_the_image_through_an_aligned_plain_uv_m
     # Outside it (a pixel away from the edge): the plain plane's render.
     outside = np.ones((32, 32), dtype=bool)
     outside[7:25, 7:25] = False
+    assert np.abs(decal[outside] - plain[outside]).max() <= 2 / 255
+
+
+def test_a_colour_decal_renders_its_colour_inside_and_the_plain_material_outside(scene, tmp_path):
+    obj, mat = _plane_scene()
+    plain = _render(str(tmp_path / "plain.png"))
+    obj, mat = _plane_scene()
+    principled(mat).inputs["Base Color"].default_value = (1.0, 0.0, 0.0, 1.0)
+    red_plane = _render(str(tmp_path / "red.png"))
+    obj, mat = _plane_scene()
+    solid_image("Red", (1, 0, 0, 1))
+    bpy.context.scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=1.0, image="Red") == {"FINISHED"}
+    decal = _render(str(tmp_path / "decal.png"))
+    inside = (slice(10, 21), slice(10, 21))  # clear of the decal's edge, which its image's filter softens
+    assert np.abs(decal[inside] - red_plane[inside]).max() <= 2 / 255  # the image's colour, lit as the plane
+    outside = np.ones((32, 32), dtype=bool)
+    outside[6:26, 6:26] = False  # two pixels from the edge: the pixel filter spreads a red edge that far
     assert np.abs(decal[outside] - plain[outside]).max() <= 2 / 255
 
 

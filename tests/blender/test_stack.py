@@ -77,7 +77,7 @@ def test_stamp_with_an_image_records_the_decal_and_its_material(scene):
     assert group.nodes["UV"].uv_map == "DGPC Decals 1"
     tree = obj.material_slots[0].material.node_tree
     output = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
-    assert output.inputs["Surface"].links[0].from_node.node_tree == group
+    assert top_decal_node(obj.material_slots[0].material).node_tree == group
 
 
 def test_image_from_a_file_and_errors(scene, tmp_path):
@@ -140,14 +140,28 @@ def three_decals(scene, obj):
     return images
 
 
+def _top_link(tree):
+    """The link into the top of the decal chain, and the group socket the chain runs through:
+    a Principled surface takes the decals into its Base Color, another one through Shader."""
+    output = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    link = output.inputs["Surface"].links[0]
+    if link.from_node.bl_idname == "ShaderNodeBsdfPrincipled":
+        links = link.from_node.inputs["Base Color"].links
+        return (links[0] if links else None), "Base Color"
+    return link, 0
+
+
+def top_decal_node(mat):
+    return _top_link(mat.node_tree)[0].from_node
+
+
 def chain(obj):
     """Group nodes from the bottom of the material's chain to its top, by decal name."""
-    tree = obj.material_slots[0].material.node_tree
-    output = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
-    names, link = [], output.inputs["Surface"].links[0]
-    while link.from_node.bl_idname == "ShaderNodeGroup":
+    link, socket = _top_link(obj.material_slots[0].material.node_tree)
+    names = []
+    while link is not None and link.from_node.bl_idname == "ShaderNodeGroup":
         names.append(link.from_node.label)
-        link = link.from_node.inputs[0].links[0] if link.from_node.inputs[0].is_linked else None
+        link = link.from_node.inputs[socket].links[0] if link.from_node.inputs[socket].is_linked else None
         if link is None:
             break
     return names[::-1]
