@@ -91,7 +91,8 @@ def parse(argv):
     p.add_argument("--up", type=float, nargs=3, metavar=("X", "Y", "Z"), help="world up (default +Z, or +Y)")
     p.add_argument("--uv-layer", help="UV layer to write (default Decal)")
     p.add_argument("--image", help="PNG to show through the decal UVs")
-    p.add_argument("--normal", help="tangent-space normal map PNG of the decal (needs --image)")
+    p.add_argument("--normal", help="tangent-space normal map PNG of the decal (without --image: a normal-only decal, "
+                   "masked by the map's alpha)")
     p.add_argument("--roughness", help="roughness of the decal: a PNG or a value in [0, 1]")
     p.add_argument("--metallic", help="metallic of the decal: a PNG or a value in [0, 1]")
     p.add_argument("--emission", help="emission PNG of the decal")
@@ -210,9 +211,9 @@ def stamp_stacked(obj, decal: joblib.Decal) -> tuple:
     (-1, -1) elsewhere, and its _distance and _angle attributes), with its channels."""
     from dgpc_decal import decal_logic, stack
 
-    if decal.image is None:
-        raise ValueError("a decal without 'image' cannot be baked: give it an image")
-    image = _load_image(decal.image, "decal")
+    image = _load_image(decal.image, "decal") if decal.image is not None else None
+    channels = channel_settings(decal)
+    shape = image or channels.get("normal_image")  # a normal-only decal takes its map's shape
     where = {"vertex": decal.vertex} if decal.base == "VERTEX" else {
         "point": tuple(decal.point) if decal.base == "POINT" else tuple(bpy.context.scene.cursor.location)}
     up = (0.0, 0.0, 0.0)
@@ -221,8 +222,8 @@ def stamp_stacked(obj, decal: joblib.Decal) -> tuple:
 
         up = tuple(obj.matrix_world.to_3x3().inverted_safe() @ Vector(decal.up))
     settings = dict(size=decal.size, rotation=math.radians(decal.rotation), up=up, image=image,
-                    aspect=decal_logic.image_aspect(*image.size), uv_layer=decal.uv_layer, name=decal.uv_layer,
-                    **channel_settings(decal))
+                    aspect=decal_logic.image_aspect(*shape.size) if shape is not None else 1.0,
+                    uv_layer=decal.uv_layer, name=decal.uv_layer, **channels)
     record, report = stack.stamp(obj, settings, where)
     for warning in report.warnings:
         print(f"stamp_decal: warning: {decal.uv_layer}: {warning}", file=sys.stderr)

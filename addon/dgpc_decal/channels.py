@@ -478,6 +478,9 @@ class DGPC_PT_channels(bpy.types.Panel):
         if 0 <= stack.active_index < len(stack.decals):
             decal = stack.decals[stack.active_index]
             col = layout.column()
+            if decal.image is None:
+                col.label(text="Normal-only decal: masked by the normal map's alpha" if decal.normal_image
+                          else "No image: a normal map makes it a normal-only decal", icon="INFO")
             col.template_ID(decal, "normal_image", open="image.open")
             col.prop(decal, "normal_strength", text="Strength")
             for key in ("roughness", "metallic"):

@@ -275,6 +275,52 @@ def test_bake_warns_about_stacked_faces_away_from_the_decals(scene, tmp_path):
     assert any("6 faces away from the decals" in w for w in result["warnings"]), result["warnings"]
 
 
+def normal_only_plane(scene):
+    obj = grid_object(n=8, h=0.25, name="Asset")
+    planar_uv(obj)
+    mat = base_material(obj)
+    solid_image("Tilted", encoded(TILTED), data=True)
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    return obj, mat
+
+
+def assert_normal_only_bake(obj, mat):
+    baked = obj.material_slots[0].material
+    assert baked != mat
+    nodes = baked.node_tree.nodes
+    colour, normal = nodes["Baked color"].image, nodes["Baked normal"].image
+    for uv in (CENTRE_UV, AWAY_UV):  # the colour is untouched under the decal
+        np.testing.assert_allclose(texel(colour, *uv)[:3], (0, 1, 0), atol=2 / 255)
+    np.testing.assert_allclose(texel(normal, *CENTRE_UV)[:3], encoded(TILTED)[:3], atol=4 / 255)
+    np.testing.assert_allclose(texel(normal, *AWAY_UV)[:3], (0.5, 0.5, 1.0), atol=4 / 255)
+
+
+def test_a_normal_only_decal_from_the_operator_keeps_the_colour_and_bakes_the_normal(scene, tmp_path):
+    obj, mat = normal_only_plane(scene)
+    assert stamp(size=1.0, normal_image="Tilted") == {"FINISHED"}
+    decal = obj.dgpc.decals[0]
+    assert decal.image is None and decal.normal_image.name == "Tilted"
+    group_node = mat.node_tree.nodes["DGPC Decal " + decal.uid]
+    bsdf = principled(mat)
+    assert bsdf.inputs["Normal"].links[0].from_node == group_node
+    inner = group_node.node_tree.nodes
+    # Its mask is the normal map's alpha; the colour passes through.
+    assert inner["Opacity"].inputs[0].links[0].from_node == inner["DGPC Ch Normal"]
+    assert "DGPC Ch Color Mix" not in inner
+    assert bake(tmp_path, channels={"COLOR", "NORMAL"}) == {"FINISHED"}
+    assert_normal_only_bake(obj, mat)
+
+
+def test_a_normal_map_given_in_the_panel_to_an_image_less_decal_makes_it_normal_only(scene, tmp_path):
+    obj, mat = normal_only_plane(scene)
+    assert stamp(size=1.0) == {"FINISHED"}  # no image: UVs only, nothing in the material
+    assert not any(n.name.startswith("DGPC Decal ") for n in mat.node_tree.nodes)
+    obj.dgpc.decals[0].normal_image = bpy.data.images["Tilted"]  # as the Channels panel's Normal Map field does
+    assert principled(mat).inputs["Normal"].links[0].from_node.name.startswith("DGPC Decal ")
+    assert bake(tmp_path, channels={"COLOR", "NORMAL"}) == {"FINISHED"}
+    assert_normal_only_bake(obj, mat)
+
+
 # === The batch script: stamp, bake, export, read back
 
 
@@ -418,6 +464,18 @@ def test_command_line_stamps_with_channels_bakes_and_exports(scene, tmp_path):
     image = baked.node_tree.nodes["Baked metallic"].image
     assert texel(image, *CENTRE_UV)[0] == pytest.approx(1.0, abs=2 / 255)
     assert texel(image, *AWAY_UV)[0] == pytest.approx(0.0, abs=2 / 255)
+
+
+def test_command_line_stamps_a_normal_only_decal_and_bakes_it(scene, tmp_path):
+    stamp_decal = _stamp_decal_module()
+    obj = grid_object(n=8, h=0.25, name="Grid")
+    planar_uv(obj)
+    mat = base_material(obj)
+    tilted = write_png(str(tmp_path / "tilted.png"), encoded(TILTED), data=True)
+    stamp_decal.main(["--object", "Grid", "--point", "1", "1", "0", "--size", "1", "--normal", tilted, "--bake",
+                      "--bake-size", "32", "--bake-dir", str(tmp_path / "baked")])
+    assert obj.dgpc.decals[0].image is None
+    assert_normal_only_bake(obj, mat)
 
 
 def test_a_channel_edited_on_the_record_updates_the_material(scene):

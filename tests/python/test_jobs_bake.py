@@ -52,9 +52,13 @@ def test_bad_bake_and_channel_keys_name_the_key(job, message):
     assert message in str(error.value)
 
 
-def test_channels_need_the_colour_image():
-    with pytest.raises(jobs.UsageError, match=r"decals\[0\]: 'normal' needs 'image'"):
-        parse({"object": "A", "decals": [{"point": [0, 0, 0], "size": 1, "normal": "n.png"}]})
+def test_channels_need_the_colour_image_or_a_normal_map():
+    with pytest.raises(jobs.UsageError, match=r"decals\[0\]: 'roughness' needs 'image' or 'normal'"):
+        parse({"object": "A", "decals": [{"point": [0, 0, 0], "size": 1, "roughness": 0.2}]})
+    # A normal-only decal (its mask: the normal map's alpha), with or without other channels.
+    job = parse({"object": "A", "decals": [{"point": [0, 0, 0], "size": 1, "normal": "n.png", "roughness": 0.2}]})[0]
+    decal = job.decals[0]
+    assert decal.image is None and decal.normal == "n.png" and decal.roughness == 0.2 and decal.has_channels
 
 
 def test_two_jobs_may_not_export_one_file():
