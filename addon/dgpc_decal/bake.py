@@ -20,7 +20,10 @@ import numpy as np
 
 from . import bake_logic, bl_compat, decal_logic
 
-SAMPLES = 4  # per texel: enough to anti-alias the decal's edge (emission has no noise)
+# Samples per texel. One is Cycles' texel centre, exactly (no jitter, no noise): every channel
+# is the value there, as an emission of a constant needs. More are jittered over the texel and
+# averaged: anti-aliased decal edges, for a little noise along them.
+SAMPLES = 1
 SHADER_SKIP = {"ShaderNodeMixShader", "ShaderNodeAddShader", "ShaderNodeGroup", "NodeReroute",
                "ShaderNodeOutputMaterial", "NodeGroupInput", "NodeGroupOutput"}
 
@@ -260,6 +263,8 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
         raise ValueError(f"size must be 1 to 16384 texels, got {size}")
     if int(margin) < 0:
         raise ValueError(f"margin must be >= 0 texels, got {margin}")
+    if int(samples) < 1:
+        raise ValueError(f"samples must be >= 1 per texel, got {samples}")
     channels = bake_logic.parse_channels(channels)
     if obj.mode != "OBJECT":
         bpy.context.view_layer.objects.active = obj
@@ -292,7 +297,9 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
         render.engine = "CYCLES"
         scene.cycles.device = "CPU"
         saved["samples"] = scene.cycles.samples
-        scene.cycles.samples = max(1, int(samples))
+        scene.cycles.samples = int(samples)
+        saved["adaptive"] = scene.cycles.use_adaptive_sampling
+        scene.cycles.use_adaptive_sampling = False  # every texel gets its samples
         # A bake has nothing to denoise, and where Cycles is built without OpenImageDenoise
         # (Debian's 3.4.1) a denoised bake silently writes zeros into every texel.
         saved["denoising"] = scene.cycles.use_denoising
@@ -351,6 +358,8 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
             scene.cycles.device = saved["device"]
         if "samples" in saved:
             scene.cycles.samples = saved["samples"]
+        if "adaptive" in saved:
+            scene.cycles.use_adaptive_sampling = saved["adaptive"]
         if "denoising" in saved:
             scene.cycles.use_denoising = saved["denoising"]
         if saved_uv[0]:
@@ -404,6 +413,10 @@ class DGPC_OT_bake_decals(bpy.types.Operator):
         default=set(bake_logic.CHANNELS))
     keep_decal_layers: bpy.props.BoolProperty(name="Keep Decal Layers", default=True,
                                               description="Keep the decals' UV layers and stack records")
+    samples: bpy.props.IntProperty(name="Samples", default=SAMPLES, min=1, soft_max=64, max=4096,
+                                   description="Cycles samples per texel: 1 takes each texel's centre exactly; "
+                                               "more average jittered samples over the texel (anti-aliased "
+                                               "decal edges)")
 
     @classmethod
     def poll(cls, context):
@@ -427,7 +440,7 @@ class DGPC_OT_bake_decals(bpy.types.Operator):
             wm.progress_begin(0, len(self.channels) or 1)
         try:
             result = bake_decals(obj, self.uv_map, self.size, self.margin, self.folder, self.channels,
-                                 self.keep_decal_layers, progress=progress, log=log)
+                                 self.keep_decal_layers, samples=self.samples, progress=progress, log=log)
         except (ValueError, RuntimeError) as error:
             self.report({"ERROR"}, str(error))
             return {"CANCELLED"}

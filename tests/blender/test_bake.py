@@ -189,7 +189,7 @@ def test_bake_puts_each_channel_on_the_assets_uvs(scene, tmp_path):
     solid_image("Tilted", encoded(TILTED), data=True)
     obj, mat = channel_decal(scene, normal_image="Tilted", use_roughness=True, roughness=0.2, use_metallic=True,
                              metallic=1.0, use_emission=True, emission_color=(0, 0, 1))
-    assert bake(tmp_path) == {"FINISHED"}
+    assert bake(tmp_path, samples=1) == {"FINISHED"}
     baked = obj.material_slots[0].material
     assert baked != mat and baked.name == "Asset Baked" and mat.use_fake_user  # the original is kept
     nodes = baked.node_tree.nodes
@@ -218,6 +218,35 @@ def test_bake_puts_each_channel_on_the_assets_uvs(scene, tmp_path):
     # Decal layers kept (the default), the render UV map is still the user's.
     assert "DGPC Decals 1" in obj.data.uv_layers and len(obj.dgpc.decals) == 1
     assert obj.data.uv_layers["UVMap"].active_render
+
+
+def _bake_pixels(obj, tmp_path, name, **kwargs):
+    from dgpc_decal import bake as bake_module
+
+    for slot, mat in zip(obj.material_slots, kwargs.pop("materials")):
+        slot.material = mat
+    result = bake_module.bake_decals(obj, uv_map="UVMap", size=33, margin=0, folder=str(tmp_path / name),
+                                     channels={"COLOR"}, **kwargs)
+    image = result["material"].node_tree.nodes["Baked color"].image
+    px = np.empty(33 * 33 * 4, dtype=np.float32)
+    image.pixels.foreach_get(px)
+    return px.reshape(33, 33, 4)[:, :, :3]
+
+
+def test_bake_samples_one_takes_texel_centres_and_more_average_over_the_texel(scene, tmp_path):
+    obj, mat = channel_decal(scene)  # the decal's edge at u = 0.25: texel 8.25 of 33, inside texel 8
+    scene.cycles.samples = 77
+    one = _bake_pixels(obj, tmp_path, "a", samples=1, materials=[mat])
+    assert scene.cycles.samples == 77  # the scene's own setting comes back
+    scene.cycles.seed = 5
+    again = _bake_pixels(obj, tmp_path, "b", samples=1, materials=[mat])
+    np.testing.assert_array_equal(one, again)  # no jitter: the same texels whatever the seed
+    many = _bake_pixels(obj, tmp_path, "c", samples=64, materials=[mat])
+    differ = np.abs(many - one).max(axis=-1) > 4 / 255
+    assert differ.any()  # the edge texels average over the texel
+    assert not differ[12:21, 12:21].any() and not differ[:4, :4].any()  # inside and outside the decal: exact
+    with pytest.raises(ValueError, match="samples must be >= 1"):
+        _bake_pixels(obj, tmp_path, "d", samples=0, materials=[mat])
 
 
 def test_bake_never_overwrites_the_users_files_and_can_drop_the_decal_layers(scene, tmp_path):
