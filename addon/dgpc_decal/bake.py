@@ -160,6 +160,144 @@ def _bake_materials(obj, channel, image, made):
     return copies
 
 
+# === Mesh-decal objects: Cycles' selected-to-active bake onto the target, composited by mask
+
+
+def _surface_mix(tree):
+    """(output node, the Mix Shader the surface rests on or None) of a mesh-decal material:
+    decal_material.decal_object_material mixes its Principled over Transparent by alpha x opacity."""
+    from . import decal_material
+
+    output = decal_material._output_node(tree)
+    if output is None or not output.inputs["Surface"].is_linked:
+        return output, None
+    node = output.inputs["Surface"].links[0].from_node
+    return output, node if node.bl_idname == "ShaderNodeMixShader" else None
+
+
+def _object_bake_material(source, channel, made):
+    """A copy of a mesh-decal object's material for one bake: 'MASK' emits its alpha x
+    opacity; a channel emits that channel of its shader with the mask left out (NORMAL: the
+    shader itself, for Cycles' NORMAL pass)."""
+    mat = source.copy() if source is not None else bpy.data.materials.new("DGPC bake decal")
+    made.append(mat)
+    bl_compat.ensure_node_tree(mat)
+    tree = mat.node_tree
+    output, mix = _surface_mix(tree)
+    if output is None:
+        output = tree.nodes.new("ShaderNodeOutputMaterial")
+    if channel == "MASK":
+        emit = tree.nodes.new("ShaderNodeEmission")
+        if mix is not None and mix.inputs[0].is_linked:
+            tree.links.new(mix.inputs[0].links[0].from_socket, emit.inputs["Color"])
+        else:
+            factor = mix.inputs[0].default_value if mix is not None else 1.0
+            emit.inputs["Color"].default_value = (factor, factor, factor, 1.0)
+        tree.links.new(emit.outputs[0], output.inputs["Surface"])
+        return mat
+    if mix is not None and mix.inputs[2].is_linked:
+        tree.links.new(mix.inputs[2].links[0].from_socket, output.inputs["Surface"])
+        tree.nodes.remove(mix)
+    if channel != "NORMAL":
+        _route_tree(tree, channel, made)
+    return mat
+
+
+def _float_image(name, size, data):
+    image = bpy.data.images.new(name, size, size, alpha=True, float_buffer=True)
+    if data:
+        image.colorspace_settings.name = "Non-Color"
+    image.pixels.foreach_set(np.zeros(size * size * 4, dtype=np.float32))
+    return image
+
+
+def _pixels(image):
+    px = np.empty(len(image.pixels), dtype=np.float32)
+    image.pixels.foreach_get(px)
+    return px.reshape(-1, 4)
+
+
+def _srgb_to_linear(c):
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def _linear_to_srgb(c):
+    c = np.clip(c, 0.0, 1.0)
+    return np.where(c <= 0.0031308, c * 12.92, 1.055 * c ** (1 / 2.4) - 0.055)
+
+
+def composite(base, value, mask, channel):
+    """base (N x 4, the image's own encoding) with a decal's value (N x 4, linear float) over
+    it by mask (N): colours mix in linear light, normals as decoded vectors, renormalised;
+    the data channels as values."""
+    out = base.copy()
+    f = np.clip(mask, 0.0, 1.0)[:, None]
+    b, v = base[:, :3].astype(np.float64), value[:, :3].astype(np.float64)
+    if channel in ("COLOR", "EMISSION"):
+        out[:, :3] = _linear_to_srgb(_srgb_to_linear(b) + f * (v - _srgb_to_linear(b)))
+    elif channel == "NORMAL":
+        n = (2 * b - 1) + f * ((2 * v - 1) - (2 * b - 1))
+        length = np.linalg.norm(n, axis=1, keepdims=True)
+        n = np.where(length > 1e-8, n / np.maximum(length, 1e-8), 2 * b - 1)
+        out[:, :3] = 0.5 * n + 0.5
+    else:
+        out[:, :3] = b + f * (v - b)
+    return out
+
+
+def object_decals(obj) -> list:
+    """The visible mesh-decal objects of the stack, in stack order (they lie over the surface,
+    so over every layer decal: that is how they render, and how they are baked)."""
+    out = []
+    for d in obj.dgpc.decals:
+        src = d.decal_object if d.kind == "OBJECT" else None
+        if src is None or d.hide or d.opacity <= 0 or src.type != "MESH" or src.hide_render:
+            continue
+        if bpy.context.view_layer.objects.get(src.name) is None:
+            continue
+        out.append(d)
+    return out
+
+
+def _bake_object_decal(obj, decal, channel, uv_name, size, made, masks):
+    """Bake one mesh-decal object onto the target's UVs: (value N x 4, mask N), the mask 0 at
+    texels whose ray misses the decal object."""
+    src = decal.decal_object
+    extrusion = max(0.02 * float(decal.size), 1e-4)  # well above its lift off the surface
+    source_mats = [slot.material for slot in src.material_slots]
+    hidden = src.hide_get()
+    src.hide_set(False)
+    try:
+        passes = ([] if decal.uid in masks else ["MASK"]) + [channel]
+        for kind in passes:
+            image = _float_image(f"DGPC bake {kind.lower()}", size, kind != "COLOR" and kind != "EMISSION")
+            made.append(image)
+            targets = _bake_materials(obj, "NORMAL", image, made)  # the active image; the shader is unused
+            for slot, mat in zip(obj.material_slots, targets):
+                slot.material = mat
+            for slot, mat in zip(src.material_slots, source_mats):
+                slot.material = _object_bake_material(mat, kind, made)
+            src.select_set(True)
+            obj.select_set(True)
+            bpy.context.view_layer.objects.active = obj
+            kwargs = dict(type="NORMAL", normal_space="TANGENT") if kind == "NORMAL" else dict(type="EMIT")
+            result = bpy.ops.object.bake(margin=0, use_clear=False, target="IMAGE_TEXTURES", uv_layer=uv_name,
+                                         use_selected_to_active=True, cage_extrusion=extrusion,
+                                         max_ray_distance=2 * extrusion, **kwargs)
+            if result != {"FINISHED"}:
+                raise ValueError(f"Cycles could not bake mesh-decal object '{src.name}' ({kind.lower()})")
+            if kind == "MASK":
+                masks[decal.uid] = _pixels(image)[:, 0]  # alpha x opacity (the material's Opacity node)
+            else:
+                value = _pixels(image)
+    finally:
+        for slot, mat in zip(src.material_slots, source_mats):
+            slot.material = mat
+        src.select_set(False)
+        src.hide_set(hidden)
+    return value, masks[decal.uid]
+
+
 # === The bake
 
 
@@ -234,7 +372,7 @@ def baked_material(obj, originals, uv_name, images):
 
 def _remove_decal_layers(obj):
     """After the bake: the layer decals' UVs, attributes, node groups and records go
-    (mesh-decal objects stay, they were not baked)."""
+    (mesh-decal objects stay: they are separate objects, hide or delete them yourself)."""
     from . import decal_material, stack
 
     decals = obj.dgpc.decals
@@ -274,9 +412,7 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
     if not check.ok:
         raise ValueError("; ".join(check.errors))
     warnings = list(check.warnings)
-    skipped = [d.name for d in obj.dgpc.decals if d.kind == "OBJECT" and not d.hide]
-    if skipped:
-        warnings.append(f"mesh-decal objects are not baked ({', '.join(skipped)}): they stay separate objects")
+    on_top = object_decals(obj)
     path = _folder(folder)
     if not obj.material_slots:
         obj.data.materials.append(bpy.data.materials.new(f"{obj.name} Base"))
@@ -291,7 +427,7 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
     active = bpy.context.view_layer.objects.active
     previous = obj.get("dgpc_baked_files", [])
     ours = [bpy.path.abspath(p) for p in previous] if previous else []
-    images, files, made = {}, {}, []
+    images, files, made, masks = {}, {}, [], {}
     start = time.perf_counter()
     try:
         render.engine = "CYCLES"
@@ -327,6 +463,14 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
                 raise ValueError(f"Cycles could not bake the {channel.lower()} channel")
             for slot, mat in zip(obj.material_slots, originals):
                 slot.material = mat
+            if on_top:
+                px = _pixels(image)
+                for decal in on_top:
+                    value, mask = _bake_object_decal(obj, decal, channel, uv_name, int(size), made, masks)
+                    px = composite(px, value, mask, channel)
+                for slot, mat in zip(obj.material_slots, originals):
+                    slot.material = mat
+                image.pixels.foreach_set(px.astype(np.float32).ravel())
             file = bake_logic.file_path(path, obj.name, channel, os.path.exists, ours)
             image.filepath_raw = file
             image.file_format = "PNG"
@@ -351,6 +495,8 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
         for block in made:
             if isinstance(block, bpy.types.Material):
                 bpy.data.materials.remove(block)
+            elif isinstance(block, bpy.types.Image):
+                bpy.data.images.remove(block)
             else:
                 bpy.data.node_groups.remove(block)
         render.engine = saved["engine"]

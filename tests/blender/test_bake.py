@@ -249,6 +249,36 @@ def test_bake_samples_one_takes_texel_centres_and_more_average_over_the_texel(sc
         _bake_pixels(obj, tmp_path, "d", samples=0, materials=[mat])
 
 
+def test_bake_takes_mesh_decal_objects_over_the_layer_decals(scene, tmp_path):
+    obj, mat = channel_decal(scene)  # red, a layer decal over [0.5, 1.5]^2
+    solid_image("Blue", (0, 0, 1, 1))
+    solid_image("Flat", encoded((0, 0, 1)), data=True)
+    scene.cursor.location = (1.25, 1.25, 0.0)  # over [1, 1.5]^2: UVs [0.5, 0.75]^2
+    assert stamp(size=0.5, image="Blue", use_roughness=True, roughness=0.3) == {"FINISHED"}
+    scene.cursor.location = (0.5, 1.5, 0.0)  # a tilted normal over [0.25, 0.75] x [1.25, 1.75]
+    assert stamp(size=0.5, image="Blue", normal_image="Flat") == {"FINISHED"}
+    tilted = solid_image("Tilted", encoded(TILTED), data=True)
+    obj.dgpc.decals[2].normal_image = tilted
+    for index in (1, 2):
+        assert bpy.ops.dgpc.extract_decal("EXEC_DEFAULT", index=index) == {"FINISHED"}
+    assert [d.kind for d in obj.dgpc.decals] == ["LAYER", "OBJECT", "OBJECT"]
+    result_ok = bake(tmp_path, channels={"COLOR", "NORMAL", "ROUGHNESS"})
+    assert result_ok == {"FINISHED"}
+    nodes = obj.material_slots[0].material.node_tree.nodes
+    colour, normal, rough = (nodes[f"Baked {c}"].image for c in ("color", "normal", "roughness"))
+    np.testing.assert_allclose(texel(colour, 0.625, 0.625)[:3], (0, 0, 1), atol=2 / 255)  # the object's centre
+    np.testing.assert_allclose(texel(colour, 0.375, 0.375)[:3], (1, 0, 0), atol=2 / 255)  # the layer decal
+    np.testing.assert_allclose(texel(colour, *AWAY_UV)[:3], (0, 1, 0), atol=2 / 255)
+    assert texel(rough, 0.625, 0.625)[0] == pytest.approx(0.3, abs=2 / 255)
+    assert texel(rough, 0.375, 0.375)[0] == pytest.approx(0.8, abs=2 / 255)
+    np.testing.assert_allclose(texel(normal, 0.25, 0.75)[:3], encoded(TILTED)[:3], atol=4 / 255)
+    np.testing.assert_allclose(texel(normal, 0.625, 0.625)[:3], (0.5, 0.5, 1.0), atol=4 / 255)
+    # The decal objects and their materials are as they were.
+    for d in obj.dgpc.decals[1:]:
+        assert d.decal_object.data.materials[0].name.startswith("DGPC ")
+    assert not any(i.name.startswith("DGPC bake") for i in bpy.data.images)
+
+
 def test_bake_never_overwrites_the_users_files_and_can_drop_the_decal_layers(scene, tmp_path):
     obj, mat = channel_decal(scene)
     mine = tmp_path / "Asset_color.png"
