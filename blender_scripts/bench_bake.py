@@ -1,10 +1,12 @@
 """Bake speed: three decals (colour; colour + normal; colour + roughness) on a subdivided
 Suzanne with its own UV map, every channel baked at each size, Cycles on the CPU.
 
-    python blender_scripts/bench_bake.py [SIZE ...]        # bpy module (default 1024 2048)
-    blender -b --factory-startup --python blender_scripts/bench_bake.py -- [SIZE ...]
+    python blender_scripts/bench_bake.py [--samples N] [--mesh-decal] [SIZE ...]   # bpy (default 1024 2048)
+    blender -b --factory-startup --python blender_scripts/bench_bake.py -- [--samples N] [--mesh-decal] [SIZE ...]
 
-Prints one line per channel and a total per size.
+--mesh-decal extracts the third decal as a mesh-decal object (baked selected-to-active).
+
+Prints one line per channel and a total per size (samples per texel: the bake's default, 1).
 """
 
 import os
@@ -55,20 +57,32 @@ def scene():
     return obj
 
 
-def main(sizes):
+def main(sizes, samples=None, mesh_decal=False):
     from dgpc_decal import bake
 
+    samples = samples or bake.SAMPLES
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
-    print(f"Blender {bpy.app.version_string}, {cpu}, {os.cpu_count()} cores")
+    print(f"Blender {bpy.app.version_string}, {cpu}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}, "
+          f"{samples} samples per texel")
     for size in sizes:
         obj = scene()
-        print(f"{len(obj.data.vertices)} vertices, {len(obj.data.polygons)} faces, 3 decals, size {size}")
+        if mesh_decal:
+            bpy.ops.dgpc.extract_decal("EXEC_DEFAULT", index=2)
+        print(f"{len(obj.data.vertices)} vertices, {len(obj.data.polygons)} faces, 3 decals"
+              f"{' (one a mesh-decal object)' if mesh_decal else ''}, size {size}")
         with tempfile.TemporaryDirectory() as folder:
             start = time.perf_counter()
-            bake.bake_decals(obj, size=size, folder=folder, log=print)
+            bake.bake_decals(obj, size=size, folder=folder, samples=samples, log=print)
             print(f"total {size}x{size}: {time.perf_counter() - start:.2f} s")
 
 
 if __name__ == "__main__":
     args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]
-    main([int(a) for a in args] or [1024, 2048])
+    samples = None
+    if "--samples" in args:
+        k = args.index("--samples")
+        samples = int(args[k + 1])
+        del args[k:k + 2]
+    mesh_decal = "--mesh-decal" in args
+    args = [a for a in args if a != "--mesh-decal"]
+    main([int(a) for a in args] or [1024, 2048], samples, mesh_decal)

@@ -467,7 +467,8 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
                 px = _pixels(image)
                 for decal in on_top:
                     value, mask = _bake_object_decal(obj, decal, channel, uv_name, int(size), made, masks)
-                    px = composite(px, value, mask, channel)
+                    hit = mask > 0  # the texels under the decal object
+                    px[hit] = composite(px[hit], value[hit], mask[hit], channel)
                 for slot, mat in zip(obj.material_slots, originals):
                     slot.material = mat
                 image.pixels.foreach_set(px.astype(np.float32).ravel())
