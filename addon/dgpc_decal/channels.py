@@ -338,6 +338,7 @@ def after_restack(obj, wanted) -> None:
         # Every decal, colour ones too, mixes into the BSDF's inputs (by its mask, in its group).
         chain = [tree.nodes.get(decal_material.NODE_PREFIX + d.uid) for d in wanted]
         chain = [n for n in chain if n is not None]
+        emits = bool(chain) and any("EMISSION" in active_channels(d) for d in wanted)
         for name, _ in SOCKETS:
             target = principled.inputs[principled_input(name)]
             base = _base_source(tree, principled, name)
@@ -349,8 +350,9 @@ def after_restack(obj, wanted) -> None:
                 geometry = tree.nodes.get(BASE_PREFIX + "Normal Geometry") or tree.nodes.new("ShaderNodeNewGeometry")
                 geometry.name = geometry.label = BASE_PREFIX + "Normal Geometry"
                 base = geometry.outputs["Normal"]
-            if name == "Emission" and chain and not principled.inputs["Emission Strength"].is_linked:
-                # The chain carries colour x strength; the BSDF's strength becomes 1.
+            if name == "Emission" and emits and not principled.inputs["Emission Strength"].is_linked:
+                # The chain carries colour x strength; the BSDF's strength becomes 1 (only once a
+                # decal emits: a stack without emission leaves the material's values alone).
                 strength = principled.inputs["Emission Strength"].default_value
                 if strength != 1.0 and base is None:
                     colour = list(target.default_value)

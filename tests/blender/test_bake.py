@@ -157,7 +157,21 @@ def test_removing_the_last_decal_gives_the_bsdf_its_own_links_back(scene):
 
 
 def test_colour_decals_on_a_principled_material_mix_into_its_base_color(scene):
-    obj, mat = channel_decal(scene)  # colour only
+    obj = grid_object(n=8, h=0.25, name="Asset")
+    planar_uv(obj)
+    mat = base_material(obj)
+    bsdf = principled(mat)
+    from dgpc_decal import bl_compat
+
+    emission = bsdf.inputs[bl_compat.PRINCIPLED_EMISSION]
+    emission.default_value = (0.2, 0.4, 0.6, 1.0)
+    bsdf.inputs["Emission Strength"].default_value = 0.0
+    solid_image("Red", (1, 0, 0, 1))
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=1.0, image="Red") == {"FINISHED"}  # colour only
+    # The material's own values stay as they were (no decal emits).
+    assert tuple(emission.default_value) == pytest.approx((0.2, 0.4, 0.6, 1.0))
+    assert bsdf.inputs["Emission Strength"].default_value == 0.0
     decal = obj.dgpc.decals[0]
     group_node = mat.node_tree.nodes["DGPC Decal " + decal.uid]
     bsdf = principled(mat)
