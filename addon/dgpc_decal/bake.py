@@ -51,8 +51,21 @@ def target_uv_name(obj, uv_map: str) -> str:
     return name
 
 
+def _faces_under_object(obj, src) -> np.ndarray:
+    """Faces of `obj` under a mesh-decal object: those nearest to its face centres (the object
+    is a copy of the decal's faces, lifted off the surface a little)."""
+    to_local = obj.matrix_world.inverted_safe() @ src.matrix_world
+    faces = set()
+    for poly in src.data.polygons:
+        hit, _, _, face = obj.closest_point_on_mesh(to_local @ poly.center)
+        if hit and face >= 0:
+            faces.add(face)
+    return np.array(sorted(faces), dtype=np.int64)
+
+
 def decal_faces(obj) -> np.ndarray:
-    """Faces under a visible layer decal (any corner on its UVs)."""
+    """Faces under a visible decal: a layer decal's (any corner on its UVs) and a mesh-decal
+    object's (the faces beneath it)."""
     from . import stack
 
     mesh = obj.data
@@ -69,6 +82,8 @@ def decal_faces(obj) -> np.ndarray:
             under |= stack.occupied_faces(uv, offsets)
         else:
             under |= stack._decal_faces_on_layer(uv, offsets, d)
+    for d in object_decals(obj):
+        under[_faces_under_object(obj, d.decal_object)] = True
     return under, offsets
 
 

@@ -333,6 +333,22 @@ def test_bake_refuses_a_uv_map_that_stacks_faces_under_a_decal(scene, tmp_path):
         bake_module.bake_decals(obj, uv_map="DGPC Decals 1", size=16, folder=str(tmp_path))
 
 
+def test_bake_refuses_a_uv_map_that_stacks_faces_under_a_mesh_decal_object(scene, tmp_path):
+    from dgpc_decal import bake as bake_module
+
+    obj, mat = channel_decal(scene)
+    assert bpy.ops.dgpc.extract_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
+    layer = obj.data.uv_layers["UVMap"]
+    # Stack the faces of the last column (x > 1.75, y < 0.75), far from the decal, on the decal's middle.
+    for poly in obj.data.polygons:
+        if poly.center.x > 1.75 and poly.center.y < 0.75:
+            for li in poly.loop_indices:
+                co = obj.data.vertices[obj.data.loops[li].vertex_index].co
+                layer.data[li].uv = ((co.x - 1.75) * 0.5 + 0.45, co.y * 0.5 + 0.45)
+    with pytest.raises(ValueError, match="maps faces under a decal onto texels of other faces"):
+        bake_module.bake_decals(obj, uv_map="UVMap", size=16, folder=str(tmp_path), channels={"COLOR"})
+
+
 def test_bake_warns_about_stacked_faces_away_from_the_decals(scene, tmp_path):
     from dgpc_decal import bake as bake_module
 
