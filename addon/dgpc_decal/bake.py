@@ -274,6 +274,40 @@ def object_decals(obj) -> list:
     return out
 
 
+def _island_texels(obj, uv_name, size, made) -> np.ndarray:
+    """Texels Cycles bakes on the target UV map (no margin): an emission bake of 1 into a
+    cleared image; True where it wrote."""
+    from . import decal_material
+
+    image = _float_image("DGPC bake islands", size, True)
+    made.append(image)
+    for slot, mat in zip(obj.material_slots, _bake_materials(obj, "NORMAL", image, made)):
+        slot.material = mat
+        tree = mat.node_tree
+        output = decal_material._output_node(tree) or tree.nodes.new("ShaderNodeOutputMaterial")
+        emit = tree.nodes.new("ShaderNodeEmission")
+        emit.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+        tree.links.new(emit.outputs[0], output.inputs["Surface"])
+    result = bpy.ops.object.bake(type="EMIT", margin=0, use_clear=False, target="IMAGE_TEXTURES", uv_layer=uv_name)
+    if result != {"FINISHED"}:
+        raise ValueError("Cycles could not bake the target's UV islands")
+    return _pixels(image)[:, 3] > 0.5
+
+
+def object_decal_margin(value, mask, island, size, margin):
+    """A mesh-decal object's bake (value N x 4, mask N) grown into the margin around the
+    target's UV islands (what Cycles' margin does for the rest): premultiplied by the mask,
+    so the margin takes the mean of the island texels beside it, decal or not."""
+    data = np.concatenate([value[:, :3] * mask[:, None], mask[:, None]], axis=1).reshape(size, size, 4)
+    grid = island.reshape(size, size)
+    data = bake_logic.dilate(data, grid, ~grid, margin).reshape(-1, 4)
+    mask = data[:, 3]
+    value = np.zeros((len(mask), 4))
+    value[:, :3] = np.where(mask[:, None] > 0, data[:, :3] / np.maximum(mask, 1e-12)[:, None], 0.0)
+    value[:, 3] = 1.0
+    return value, mask
+
+
 def _bake_object_decal(obj, decal, channel, uv_name, size, made, masks):
     """Bake one mesh-decal object onto the target's UVs: (value N x 4, mask N), the mask 0 at
     texels whose ray misses the decal object."""
@@ -442,7 +476,7 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
     active = bpy.context.view_layer.objects.active
     previous = obj.get("dgpc_baked_files", [])
     ours = [bpy.path.abspath(p) for p in previous] if previous else []
-    images, files, made, masks = {}, {}, [], {}
+    images, files, made, masks, island = {}, {}, [], {}, None
     start = time.perf_counter()
     try:
         render.engine = "CYCLES"
@@ -480,9 +514,13 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
                 slot.material = mat
             if on_top:
                 px = _pixels(image)
+                if island is None and int(margin) > 0:
+                    island = _island_texels(obj, uv_name, int(size), made)
                 for decal in on_top:
                     value, mask = _bake_object_decal(obj, decal, channel, uv_name, int(size), made, masks)
-                    hit = mask > 0  # the texels under the decal object
+                    if island is not None:
+                        value, mask = object_decal_margin(value, mask, island, int(size), int(margin))
+                    hit = mask > 0  # the texels under the decal object (and its margin)
                     px[hit] = composite(px[hit], value[hit], mask[hit], channel)
                 for slot, mat in zip(obj.material_slots, originals):
                     slot.material = mat

@@ -144,6 +144,43 @@ def check_target_uv(uv, face_offsets, decal_faces, size: int, uv_name: str = "UV
     return check
 
 
+# === Margin
+
+
+def dilate(data: np.ndarray, filled: np.ndarray, allowed: np.ndarray, steps: int) -> np.ndarray:
+    """Grow `data` (H x W x C) from its `filled` texels into the `allowed` ones, one ring of
+    texels per step (8-neighbours, each new texel the mean of its filled neighbours): the
+    bake's margin, done by hand. Texels neither filled nor reached keep their data."""
+    data = np.array(data, dtype=np.float64, copy=True)
+    filled = np.array(filled, dtype=bool, copy=True)
+    allowed = np.asarray(allowed, dtype=bool)
+    if data.shape[:2] != filled.shape or filled.shape != allowed.shape:
+        raise ValueError(f"dilate: data {data.shape}, filled {filled.shape} and allowed {allowed.shape} "
+                         "must share height and width")
+    h, w = filled.shape
+    for _ in range(max(0, int(steps))):
+        todo = allowed & ~filled
+        if not todo.any():
+            break
+        total = np.zeros_like(data)
+        count = np.zeros((h, w))
+        padded = np.pad(filled, 1)
+        values = np.pad(data * filled[..., None], ((1, 1), (1, 1), (0, 0)))
+        for dy in (-1, 0, 1):
+            for dx in (-1, 0, 1):
+                if dy == 0 and dx == 0:
+                    continue
+                window = (slice(1 + dy, 1 + dy + h), slice(1 + dx, 1 + dx + w))
+                total += values[window]
+                count += padded[window]
+        grow = todo & (count > 0)
+        if not grow.any():
+            break
+        data[grow] = total[grow] / count[grow][:, None]
+        filled |= grow
+    return data
+
+
 # === Files
 
 

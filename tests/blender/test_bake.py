@@ -293,6 +293,23 @@ def test_bake_takes_mesh_decal_objects_over_the_layer_decals(scene, tmp_path):
     assert not any(i.name.startswith("DGPC bake") for i in bpy.data.images)
 
 
+def test_a_mesh_decal_object_at_an_islands_edge_reaches_into_the_margin(scene, tmp_path):
+    obj = grid_object(n=8, h=0.25, name="Asset")
+    planar_uv(obj, scale=0.375)  # the plane on [0, 0.75]^2: beyond that, the margin
+    base_material(obj)
+    solid_image("Blue", (0, 0, 1, 1))
+    scene.cursor.location = (1.75, 1.0, 0.0)  # over the plane's edge x = 2 (u = 0.75)
+    assert stamp(size=1.0, image="Blue") == {"FINISHED"}
+    assert bpy.ops.dgpc.extract_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
+    assert bake(tmp_path, channels={"COLOR"}, margin=4) == {"FINISHED"}
+    colour = obj.material_slots[0].material.node_tree.nodes["Baked color"].image
+    v = 1.0 * 0.375  # the decal's middle row
+    np.testing.assert_allclose(texel(colour, 0.74, v)[:3], (0, 0, 1), atol=2 / 255)  # on the island
+    np.testing.assert_allclose(texel(colour, 0.78, v)[:3], (0, 0, 1), atol=2 / 255)  # in the margin beside it
+    np.testing.assert_allclose(texel(colour, 0.78, 0.1)[:3], (0, 1, 0), atol=2 / 255)  # the margin elsewhere
+    assert texel(colour, 0.95, v)[3] == pytest.approx(1.0) and np.allclose(texel(colour, 0.95, v)[:3], 0.0)
+
+
 def test_bake_never_overwrites_the_users_files_and_can_drop_the_decal_layers(scene, tmp_path):
     obj, mat = channel_decal(scene)
     mine = tmp_path / "Asset_color.png"

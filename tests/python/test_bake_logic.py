@@ -19,6 +19,29 @@ def quads_uv(n, scale=1.0, offset=(0.0, 0.0)):
     return np.array(uv), np.array(offsets)
 
 
+def test_dilate_grows_one_ring_per_step_into_allowed_texels_only():
+    data = np.zeros((7, 7, 2))
+    filled = np.zeros((7, 7), dtype=bool)
+    filled[3, 3] = True
+    data[3, 3] = (2.0, 4.0)
+    allowed = np.ones((7, 7), dtype=bool)
+    allowed[:, 6] = False  # a column it may not touch
+    out = logic.dilate(data, filled, allowed, 2)
+    ring = np.zeros((7, 7), dtype=bool)
+    ring[1:6, 1:6] = True  # Chebyshev distance <= 2 from (3, 3)
+    np.testing.assert_array_equal(out[ring], np.tile((2.0, 4.0), (25, 1)))  # a constant stays constant
+    np.testing.assert_array_equal(out[~ring], 0.0)
+    # Two sources: a texel between them takes their mean; a filled texel never changes.
+    data = np.zeros((1, 3, 1))
+    data[0, 0], data[0, 2] = 1.0, 3.0
+    filled = np.array([[True, False, True]])
+    out = logic.dilate(data, filled, ~filled, 5)
+    np.testing.assert_array_equal(out[0, :, 0], (1.0, 2.0, 3.0))
+    assert logic.dilate(data, filled, np.zeros((1, 3), dtype=bool), 3)[0, 1, 0] == 0.0  # not allowed: kept
+    with pytest.raises(ValueError, match="share height and width"):
+        logic.dilate(np.zeros((2, 2, 1)), np.zeros((2, 3), dtype=bool), np.zeros((2, 2), dtype=bool), 1)
+
+
 def test_a_clean_layout_passes():
     uv, offsets = quads_uv(4)
     check = logic.check_target_uv(uv, offsets, [5, 6], 64)
