@@ -297,14 +297,24 @@ def _island_texels(obj, uv_name, size, made) -> np.ndarray:
 def object_decal_margin(value, mask, island, size, margin):
     """A mesh-decal object's bake (value N x 4, mask N) grown into the margin around the
     target's UV islands (what Cycles' margin does for the rest): premultiplied by the mask,
-    so the margin takes the mean of the island texels beside it, decal or not."""
-    data = np.concatenate([value[:, :3] * mask[:, None], mask[:, None]], axis=1).reshape(size, size, 4)
-    grid = island.reshape(size, size)
-    data = bake_logic.dilate(data, grid, ~grid, margin).reshape(-1, 4)
-    mask = data[:, 3]
-    value = np.zeros((len(mask), 4))
-    value[:, :3] = np.where(mask[:, None] > 0, data[:, :3] / np.maximum(mask, 1e-12)[:, None], 0.0)
-    value[:, 3] = 1.0
+    so the margin takes the mean of the island texels beside it, decal or not. Only the
+    decal's box (plus the margin) is touched."""
+    grid_mask = mask.reshape(size, size)
+    rows, cols = np.nonzero(grid_mask > 0)
+    if not len(rows) or margin <= 0:
+        return value, mask
+    y0, y1 = max(0, rows.min() - margin - 1), min(size, rows.max() + margin + 2)
+    x0, x1 = max(0, cols.min() - margin - 1), min(size, cols.max() + margin + 2)
+    box = (slice(y0, y1), slice(x0, x1))
+    f = grid_mask[box].astype(np.float64)
+    data = np.concatenate([value.reshape(size, size, 4)[box][..., :3] * f[..., None], f[..., None]], axis=-1)
+    grid = island.reshape(size, size)[box]
+    data = bake_logic.dilate(data, grid, ~grid, margin)
+    value, mask = value.copy(), mask.copy()
+    grown = data[..., 3]
+    colour = np.where(grown[..., None] > 0, data[..., :3] / np.maximum(grown, 1e-12)[..., None], 0.0)
+    value.reshape(size, size, 4)[box][..., :3] = colour
+    mask.reshape(size, size)[box] = grown
     return value, mask
 
 
