@@ -86,6 +86,8 @@ def main(out_dir, size):
             o.select_set(o == obj)
         bpy.ops.export_scene.gltf(filepath=glb, export_format="GLB", use_selection=True, **bake.gltf_options())
         bpy.ops.wm.read_factory_settings(use_empty=True)
+        if not hasattr(np, "bool"):  # Debian's 3.4.1 importer still uses np.bool, gone from its NumPy
+            np.bool = bool
         bpy.ops.import_scene.gltf(filepath=glb)
         stage()
         again = render(os.path.join(out_dir, "bake_reimported.png"))
