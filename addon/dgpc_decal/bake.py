@@ -280,7 +280,7 @@ def _island_texels(obj, uv_name, size, made) -> np.ndarray:
     from . import decal_material
 
     image = _float_image("DGPC bake islands", size, True)
-    made.append(image)
+    made.append(image)  # removed once read
     for slot, mat in zip(obj.material_slots, _bake_materials(obj, "NORMAL", image, made)):
         slot.material = mat
         tree = mat.node_tree
@@ -291,7 +291,10 @@ def _island_texels(obj, uv_name, size, made) -> np.ndarray:
     result = bpy.ops.object.bake(type="EMIT", margin=0, use_clear=False, target="IMAGE_TEXTURES", uv_layer=uv_name)
     if result != {"FINISHED"}:
         raise ValueError("Cycles could not bake the target's UV islands")
-    return _pixels(image)[:, 3] > 0.5
+    island = _pixels(image)[:, 3] > 0.5
+    made.remove(image)
+    bpy.data.images.remove(image)
+    return island
 
 
 def object_decal_margin(value, mask, island, size, margin):
@@ -330,7 +333,7 @@ def _bake_object_decal(obj, decal, channel, uv_name, size, made, masks):
         passes = ([] if decal.uid in masks else ["MASK"]) + [channel]
         for kind in passes:
             image = _float_image(f"DGPC bake {kind.lower()}", size, kind != "COLOR" and kind != "EMISSION")
-            made.append(image)
+            made.append(image)  # removed as soon as read (below), or with the rest on an error
             targets = _bake_materials(obj, "NORMAL", image, made)  # the active image; the shader is unused
             for slot, mat in zip(obj.material_slots, targets):
                 slot.material = mat
@@ -349,6 +352,8 @@ def _bake_object_decal(obj, decal, channel, uv_name, size, made, masks):
                 masks[decal.uid] = _pixels(image)[:, 0]  # alpha x opacity (the material's Opacity node)
             else:
                 value = _pixels(image)
+            made.remove(image)
+            bpy.data.images.remove(image)
     finally:
         for slot, mat in zip(src.material_slots, source_mats):
             slot.material = mat
