@@ -44,12 +44,12 @@ endif()
 if(DGPC_BUILD_PYTHON)
   # pytest on the module and the add-on's pure logic, with Blender's Python (3.11).
   add_test(NAME pytest
-    COMMAND ${DGPC_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    COMMAND ${DGPC_PYTHON} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(pytest PROPERTIES ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_BINARY_DIR}/addon;DGPC_CLI=$<TARGET_FILE:dgpc_cli>")
   if(DGPC_PYTHON313_USED)  # the same on Blender 5.x's Python, with its own build of the module
     add_test(NAME pytest_py313
-      COMMAND ${DGPC_PYTHON313_USED} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+      COMMAND ${DGPC_PYTHON313_USED} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(pytest_py313 PROPERTIES ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_BINARY_DIR}/addon;DGPC_CLI=$<TARGET_FILE:dgpc_cli>")
   endif()
