@@ -18,7 +18,7 @@ import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
 import stamp_decal  # noqa: E402
-from dgpc_decal import render  # noqa: E402
+from dgpc_decal import bl_compat, render  # noqa: E402
 
 
 def decal_image(path, size=512):
@@ -42,9 +42,9 @@ def decal_image(path, size=512):
     return path
 
 
-def main(argv):
-    out = os.path.abspath(argv[0] if argv else os.path.join(_addon_path.ROOT, "out"))
-    os.makedirs(out, exist_ok=True)
+def suzanne_scene():
+    """An empty scene with a subdivided, smooth Suzanne in a blue-grey material, a world
+    and a camera framing her; returns her object."""
     bpy.ops.wm.read_factory_settings(use_empty=True)
     bpy.ops.mesh.primitive_monkey_add(size=2.0)
     suzanne = bpy.context.active_object
@@ -54,7 +54,7 @@ def main(argv):
     bpy.ops.object.modifier_apply(modifier=modifier.name)
     bpy.ops.object.shade_smooth()
     base = bpy.data.materials.new("Skin")
-    base.use_nodes = True
+    bl_compat.ensure_node_tree(base)  # 5.x: every material has one (use_nodes is deprecated)
     base.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (0.35, 0.45, 0.6, 1.0)
     suzanne.data.materials.append(base)
 
@@ -62,6 +62,13 @@ def main(argv):
     world.color = (0.6, 0.62, 0.66)
     bpy.context.scene.world = world
     render.frame_object(suzanne, direction=(0.5, -1.0, 1.1))
+    return suzanne
+
+
+def main(argv):
+    out = os.path.abspath(argv[0] if argv else os.path.join(_addon_path.ROOT, "out"))
+    os.makedirs(out, exist_ok=True)
+    suzanne = suzanne_scene()
     image = decal_image(os.path.join(out, "decal.png"))
     job = stamp_decal.joblib.parse_job({
         "object": "Suzanne", "point": [0.0, -0.4, 2.0], "size": 0.9, "up": [0.0, 0.0, 1.0],

@@ -428,14 +428,15 @@ def run_pool(indices, workers: int, command, on_record, on_output=None, make_fai
 
 def _finish(proc, output) -> int:
     """Close a worker's stdin (it exits at the end of its input), pass on the rest of
-    its output, and wait for it."""
-    try:
-        proc.stdin.close()
-    except OSError:
-        pass
-    try:
-        for line in proc.stdout:
-            output(line.rstrip("\n"))
-    except (OSError, ValueError):
-        pass
-    return proc.wait()
+    its output, and wait for it; its pipes are closed whatever happens."""
+    with proc:  # on leaving: stdout and stdin closed, and the process waited for
+        try:
+            proc.stdin.close()
+        except OSError:
+            pass
+        try:
+            for line in proc.stdout:
+                output(line.rstrip("\n"))
+        except (OSError, ValueError):
+            pass
+    return proc.returncode

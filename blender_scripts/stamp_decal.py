@@ -44,7 +44,7 @@ _addon_path.install()
 
 import bpy  # noqa: E402
 
-from dgpc_decal import core, material, stamping  # noqa: E402
+from dgpc_decal import material, stamping  # noqa: E402
 
 SCRIPT = os.path.abspath(__file__)
 OPTIONS = {"object": "--object", "point": "--point", "vertex": "--vertex", "cursor": "--cursor", "size": "--size",
@@ -135,17 +135,24 @@ def stamp_decals(job: joblib.Job) -> list:
     if obj.mode != "OBJECT":
         bpy.context.view_layer.objects.active = obj
         bpy.ops.object.mode_set(mode="OBJECT")
-    done = []
-    # Channels and bakes go through the decal stack (its node groups carry the channels,
-    # its records tell the bake where the decals are); plain decals keep material.py's nodes.
-    stacked = job.bake or any(d.has_channels for d in job.decals)
-    for k, decal in enumerate(job.decals):
+
+    def in_decal(k, action, *args):
         try:
-            done.append(stamp_stacked(obj, decal) if stacked else stamp_one(obj, decal))
+            return action(*args)
         except Exception as error:
             if job.listed:
                 raise ValueError(f"decals[{k}]: {error_text(error)}") from error
             raise
+
+    # Everything a decal needs is checked for every decal before the first is written.
+    # Jobs that bake or export write no distortion colours (exporters carry a mesh's
+    # colours along as vertex colours).
+    colours = not (job.bake or job.export)
+    settings = [in_decal(k, decal_settings, obj, decal, job.bake, colours) for k, decal in enumerate(job.decals)]
+    check_room(obj, job)
+    # Every decal goes through the decal stack, recorded in obj.dgpc.decals as the operator
+    # records them, so that the saved file's decals can be edited, moved, re-applied and removed.
+    done = [in_decal(k, stamp_recorded, obj, decal, settings[k]) for k, decal in enumerate(job.decals)]
     if job.bake:
         bake_job(obj, job)
     if job.export:
@@ -157,22 +164,6 @@ def stamp_decals(job: joblib.Job) -> list:
 
         render.render_png(obj, os.path.abspath(job.render))
     return done
-
-
-def stamp_one(obj, decal: joblib.Decal) -> tuple:
-    settings = core.StampSettings(size=decal.size, rotation=math.radians(decal.rotation), up=decal.up)
-    result = stamping.stamp_object(obj, stamping.StampRequest(settings, uv_layer=decal.uv_layer, base=decal.base,
-                                                              point=decal.point, vertex=decal.vertex))
-    for warning in result.warnings:
-        print(f"stamp_decal: warning: {decal.uv_layer}: {warning}", file=sys.stderr)
-    if decal.image:
-        path = os.path.abspath(decal.image)
-        if not os.path.isfile(path):
-            raise ValueError(f"image '{decal.image}' does not exist")
-        material.add_decal_layer(obj, bpy.data.images.load(path, check_existing=True), decal.uv_layer)
-    print(f"stamp_decal: stamped '{decal.uv_layer}' on {obj.name}: {result.covered_faces} faces, "
-          f"max |sigma| {result.max_abs_sigma:.3f}, source {result.source['kind']}", flush=True)
-    return decal.uv_layer, int(result.covered_faces), float(result.max_abs_sigma)
 
 
 def _load_image(path, what, data=False):
@@ -205,30 +196,63 @@ def channel_settings(decal: joblib.Decal) -> dict:
     return out
 
 
-def stamp_stacked(obj, decal: joblib.Decal) -> tuple:
-    """One decal through the decal stack (the named layer's contract: [0, 1] UVs inside,
-    (-1, -1) elsewhere, and its _distance and _angle attributes), with its channels."""
-    from dgpc_decal import decal_logic, stack
+def decal_settings(obj, decal: joblib.Decal, bake: bool = False, colours: bool = True) -> dict:
+    """The stack record's fields of a jobs-file decal, as the operator
+    dgpc.stamp_decal(uv_layer=...) sets them; its layer's names and its images are
+    checked here, before anything is written (ValueError)."""
+    from dgpc_decal import bl_mesh, decal_logic
 
-    if decal.image is None:
+    if bake and decal.image is None:
         raise ValueError("a decal without 'image' cannot be baked: give it an image")
-    image = _load_image(decal.image, "decal")
-    where = {"vertex": decal.vertex} if decal.base == "VERTEX" else {
-        "point": tuple(decal.point) if decal.base == "POINT" else tuple(bpy.context.scene.cursor.location)}
-    up = (0.0, 0.0, 0.0)
+    n_vertices = len(obj.data.vertices)
+    if decal.vertex is not None and not decal.vertex < n_vertices:
+        raise ValueError(f"vertex {decal.vertex} is out of range for {n_vertices} vertices")
+    names = stamping.attribute_names(decal.uv_layer)
+    image = None
+    if decal.image is not None:
+        material.check_uv_layer(decal.uv_layer)  # the material's UV Map node must read it
+    bl_mesh.check_names(obj.data, decal.uv_layer, names[0] if colours else None, names[1:])
+    if decal.image is not None:
+        image = _load_image(decal.image, "decal")
+    up = (0.0, 0.0, 0.0)  # zero: the default up at the base point
     if decal.up is not None:
         from mathutils import Vector
 
         up = tuple(obj.matrix_world.to_3x3().inverted_safe() @ Vector(decal.up))
-    settings = dict(size=decal.size, rotation=math.radians(decal.rotation), up=up, image=image,
-                    aspect=decal_logic.image_aspect(*image.size), uv_layer=decal.uv_layer, name=decal.uv_layer,
-                    **channel_settings(decal))
+    return dict(size=decal.size, rotation=math.radians(decal.rotation), up=up, image=image,
+                aspect=decal_logic.image_aspect(*image.size) if image is not None else 1.0,
+                uv_layer=decal.uv_layer, name=decal.uv_layer, write_colors=colours, **channel_settings(decal))
+
+
+def check_room(obj, job: joblib.Job) -> None:
+    """The job's new UV layers fit in the mesh (checked per layer as each is written,
+    which would leave the first decals written when a later one has no room)."""
+    from dgpc_decal import bl_compat
+
+    mesh = obj.data
+    new = [(k, d.uv_layer) for k, d in enumerate(job.decals) if mesh.uv_layers.get(d.uv_layer) is None]
+    room = bl_compat.MAX_UV_MAPS - len(mesh.uv_layers)
+    if len(new) > room:
+        k, name = new[max(room, 0)]
+        message = (f"cannot add UV layer '{name}': the mesh has {len(mesh.uv_layers)} UV maps, the job's decals "
+                   f"add {len(new)}, and a mesh holds at most {bl_compat.MAX_UV_MAPS}")
+        raise ValueError(f"decals[{k}]: {message}" if job.listed else message)
+
+
+def stamp_recorded(obj, decal: joblib.Decal, settings: dict) -> tuple:
+    """One decal through the decal stack: its named layer's contract ([0, 1] UVs inside,
+    (-1, -1) elsewhere, its _distortion, _distance and _angle attributes), its image's
+    node group and channels, and its record in obj.dgpc.decals."""
+    from dgpc_decal import stack
+
+    where = {"vertex": decal.vertex} if decal.base == "VERTEX" else {
+        "point": tuple(decal.point) if decal.base == "POINT" else tuple(bpy.context.scene.cursor.location)}
     record, report = stack.stamp(obj, settings, where)
     for warning in report.warnings:
         print(f"stamp_decal: warning: {decal.uv_layer}: {warning}", file=sys.stderr)
     print(f"stamp_decal: stamped '{decal.uv_layer}' on {obj.name}: {report.covered_faces} faces, "
-          f"max |sigma| {report.max_abs_sigma:.3f}", flush=True)
-    return decal.uv_layer, int(report.covered_faces), float(report.max_abs_sigma)
+          f"max |sigma| {report.largest_abs_sigma:.3f}, source {report.source.get('kind', '?')}", flush=True)
+    return decal.uv_layer, int(report.covered_faces), float(report.largest_abs_sigma)
 
 
 def bake_job(obj, job: joblib.Job):
@@ -275,10 +299,20 @@ def error_text(error) -> str:
     return joblib.one_line(text)
 
 
+def ensure_registered():
+    """The decal stack (obj.dgpc) exists once the add-on is registered; the scripts
+    run it straight from the build, so they enable it themselves where it is not."""
+    if "dgpc" not in bpy.types.Object.bl_rna.properties:
+        import addon_utils
+
+        addon_utils.enable("dgpc_decal", default_set=False)
+
+
 def execute(job: joblib.Job, base: str | None) -> dict:
     """Runs one job and returns its report record (file as in the job). base: the
     file a job without "file" starts from, or None to stamp the open file as it is."""
     start = time.perf_counter()
+    ensure_registered()
     try:
         start_file = job.file or base
         if start_file:

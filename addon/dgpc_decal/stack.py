@@ -16,7 +16,7 @@ import bpy
 import numpy as np
 from mathutils import Matrix, Vector
 
-from . import bl_compat, bl_mesh, core, decal_compute, decal_logic, decal_material, stamping
+from . import bl_compat, bl_mesh, core, decal_compute, decal_logic, decal_material, material, stamping
 
 CACHE = stamping.CACHE  # one native mesh per Blender mesh, shared with the scripts' path
 OUTSIDE = np.array(core.OUTSIDE_UV, dtype=np.float32)
@@ -29,9 +29,11 @@ LIFT = 2e-3  # mesh-decal objects: offset along the normals, relative to the dec
 @dataclass
 class Report:
     covered_faces: int = 0
-    max_abs_sigma: float = 0.0
+    max_abs_sigma: float = 0.0      # the artist's "stretch up to" (decal_logic.typical_stretch)
     warnings: list = field(default_factory=list)
     infos: list = field(default_factory=list)
+    largest_abs_sigma: float = 0.0  # the largest |sigma| of an unfolded face (the scripts' report)
+    source: dict = field(default_factory=dict)
 
     def message(self, decal) -> str:
         where = (f"layer '{decal.uv_layer}'" + (f", tile {decal.tile}" if not decal.user_layer else "")
@@ -323,9 +325,10 @@ def _vertex_normals(positions, face_offsets, corner_vertices) -> np.ndarray:
     return normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-30)
 
 
-def _make_decal_object(obj, decal, patch, wm: WorldMesh):
+def _make_decal_object(obj, decal, patch, wm: WorldMesh, reason: str):
     """A conforming mesh-decal object: the covered faces lifted along their normals,
-    with their own UVs and material, parented to the target."""
+    with their own UVs and material, parented to the target. `reason`: 'EXTRACTED'
+    (on request) or 'NO_ROOM' (every layer had something where it goes)."""
     corner_vertices = wm.world.corner_vertices[patch.corners]
     used, remap = np.unique(corner_vertices, return_inverse=True)
     offsets = np.concatenate(([0], np.cumsum(patch.face_sizes))).astype(np.int32)
@@ -355,14 +358,16 @@ def _make_decal_object(obj, decal, patch, wm: WorldMesh):
     decal_obj.hide_viewport = decal_obj.hide_render = decal.hide
     decal.decal_object = decal_obj
     mesh.materials.append(decal_material.decal_object_material(decal, "UVMap"))
-    decal.kind, decal.uv_layer, decal.tile = "OBJECT", "", 0
+    decal.kind, decal.uv_layer, decal.tile, decal.object_reason = "OBJECT", "", 0, reason
 
 
 def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_layer: dict | None = None,
           make_active: bool = False, force_object: bool = False, before_write=None) -> Report:
-    """Compute the decal at its anchor (or at `source`) and write it where it fits.
-    The record's anchor, extent and layer follow. `before_write` runs once the
-    computation has succeeded, before anything is written."""
+    """Compute the decal at its anchor (or at `source`) and write it where it fits:
+    its named layer, else the first shared layer with room, else a mesh-decal
+    object. A decal extracted as an object on request stays one (`force_object`
+    extracts). The record's anchor, extent and layer follow. `before_write` runs
+    once the computation has succeeded, before anything is written."""
     entry = wm.entry()
     if source is None:
         source = anchor_source(decal, wm, entry)
@@ -372,6 +377,8 @@ def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_lay
     if decal.user_layer:  # refused names are refused before anything is written
         names = stamping.attribute_names(decal.uv_layer)
         bl_mesh.check_names(obj.data, decal.uv_layer, names[0] if decal.write_colors else None, names[1:])
+        if decal.image is not None:  # its material's UV Map node must be able to read the layer
+            material.check_uv_layer(decal.uv_layer)
     if before_write is not None:
         before_write()
     face, point = decal_compute.source_face_point(patch.source, wm.world)
@@ -381,12 +388,13 @@ def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_lay
     decal.stretch = patch.max_abs_sigma
     mesh = obj.data
     occupied_by_layer = {} if occupied_by_layer is None else occupied_by_layer
-    if force_object or decal.kind == "OBJECT" and not decal.user_layer:
-        _make_decal_object(obj, decal, patch, wm)
+    extracted = decal.kind == "OBJECT" and decal.object_reason == "EXTRACTED" and not decal.user_layer
+    if force_object or extracted:
+        _make_decal_object(obj, decal, patch, wm, "EXTRACTED")
     else:
         decal.kind = "LAYER"
         if not _write_layer(obj, decal, patch, wm, occupied_by_layer, make_active):
-            _make_decal_object(obj, decal, patch, wm)
+            _make_decal_object(obj, decal, patch, wm, "NO_ROOM")
     if decal.kind == "LAYER":
         if decal.write_colors:
             name = colour_name(decal)
@@ -394,7 +402,9 @@ def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_lay
         else:
             _remove_attribute(mesh, colour_name(decal))  # a stale colour of this decal
     mesh.update()
-    report = Report(len(patch.faces), patch.max_abs_sigma)
+    unfolded = np.abs(patch.sigma[~patch.folded]) if patch.sigma is not None else np.zeros(0)
+    report = Report(len(patch.faces), patch.max_abs_sigma, largest_abs_sigma=float(unfolded.max(initial=0.0)),
+                    source=patch.source)
     if patch.folded.any():
         report.warnings.append(f"{int(patch.folded.sum())} faces fold over inside the decal (shown black)")
     defects = core.describe_defects(entry.mesh.defects)
@@ -441,7 +451,10 @@ def move(obj, index: int, direction: str) -> int:
 
 
 def reapply(obj) -> list:
-    """Recompute every decal at its anchor, in stacking order (after the mesh was edited)."""
+    """Recompute every decal at its anchor, in stacking order (after the mesh was edited).
+    Each goes where a new decal would: a mesh-decal object made for want of room
+    goes back into the first layer where it now overlaps nothing (its object is
+    removed); one extracted on request stays an object. The list order stays."""
     reports = []
     with object_mode(obj):
         wm = world_mesh(obj)
@@ -454,7 +467,7 @@ def reapply(obj) -> list:
         for name in addon_layers(mesh):  # every shared layer is made again, in stacking order
             mesh.uv_layers.remove(mesh.uv_layers[name])
         occupied = {}
-        for decal in obj.dgpc.decals:  # mesh-decal objects stay objects
+        for decal in obj.dgpc.decals:
             reports.append(place(obj, decal, wm, occupied_by_layer=occupied))
     finish(obj)
     return reports

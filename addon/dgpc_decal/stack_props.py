@@ -76,6 +76,13 @@ class DGPC_Decal(ChannelProperties, bpy.types.PropertyGroup):
     uv_layer: StringProperty(name="UV Layer")
     tile: IntProperty(name="Tile", default=0, min=0, description="UV tile of the decal in a shared layer (u offset)")
     decal_object: PointerProperty(name="Decal Object", type=bpy.types.Object)
+    # Why a decal of kind 'OBJECT' is one: re-apply moves a decal that only lacked room
+    # back into a layer once one has room, and keeps one extracted on request. (Files
+    # from before this field read 'EXTRACTED': kept, as they were.)
+    object_reason: EnumProperty(name="Why an Object", default="EXTRACTED", items=[
+        ("EXTRACTED", "Extracted", "Extracted as an object on request: stays one"),
+        ("NO_ROOM", "No Room", "Every UV layer the add-on may make had something where it goes: "
+                               "back into a layer on re-apply when one has room")])
     # How the decal was made, for re-application.
     user_layer: BoolProperty(name="Named Layer", default=False,
                              description="The layer was named by the caller (one decal, the script contract)")

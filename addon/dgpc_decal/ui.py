@@ -100,6 +100,8 @@ class DGPC_PT_stack(bpy.types.Panel):
             col.label(text=f"In {decal.uv_layer}" + ("" if decal.user_layer else f", tile {decal.tile}"), icon="UV")
         elif decal.decal_object is not None:
             col.label(text=f"Object {decal.decal_object.name}", icon="OBJECT_DATA")
+            if decal.object_reason == "NO_ROOM":  # re-apply moves it back into a layer with room
+                col.label(text="No room in the UV layers", icon="INFO")
         col.label(text=decal_logic.stretch_words(decal.stretch).capitalize(), icon="INFO")
         if decal.kind == "LAYER":
             layout.operator("dgpc.extract_decal", icon="DUPLICATE")

@@ -32,13 +32,17 @@ def test_job_with_image_and_output(scene, tmp_path):
     stamp_decal.main(["--object", "Grid", "--point", "1", "1", "0.2", "--size", "1", "--rotation", "30",
                       "--uv-layer", "Logo", "--image", image, "--output", out])
     assert os.path.exists(out)
-    mat = bpy.data.objects["Grid"].material_slots[0].material
-    tex = mat.node_tree.nodes["DGPC Logo Image"]
+    obj = bpy.data.objects["Grid"]
+    (decal,) = obj.dgpc.decals  # recorded in the stack, its image behind its node group
+    group = bpy.data.node_groups["DGPC Decal " + decal.uid]
+    tex = group.nodes["Image"]
     assert tex.extension == "CLIP" and os.path.samefile(bpy.path.abspath(tex.image.filepath), image)
-    assert mat.node_tree.nodes["DGPC Logo UV"].uv_map == "Logo"
-    # Re-stamping the same layer reuses its nodes.
+    assert group.nodes["UV"].uv_map == "Logo"
+    mat = obj.material_slots[0].material
+    # Re-stamping the same layer replaces its decal and reuses its nodes.
     stamp_decal.main(["--object", "Grid", "--vertex", "12", "--size", "1", "--uv-layer", "Logo", "--image", image])
-    assert sum(n.name.startswith("DGPC Logo") for n in mat.node_tree.nodes) == 4
+    assert [d.uid for d in obj.dgpc.decals] == [decal.uid]
+    assert [n.name for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeGroup"] == ["DGPC Decal " + decal.uid]
 
 
 # --- batch mode ------------------------------------------------------------
@@ -197,9 +201,123 @@ def test_batch_report_and_outputs_are_the_same_in_workers(scene, tmp_path, capsy
         assert record["max_abs_sigma"] < 1e-6
     # Job 2's decals each show the image through their own layer.
     bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "two" / "out2.blend"))
-    nodes = bpy.data.objects["Tri"].material_slots[0].material.node_tree.nodes
-    assert [nodes[f"DGPC {layer} UV"].uv_map for layer in ("Decal", "Decal_2")] == ["Decal", "Decal_2"]
-    assert nodes["DGPC Decal Image"].image == nodes["DGPC Decal_2 Image"].image
+    groups = [bpy.data.node_groups["DGPC Decal " + d.uid] for d in bpy.data.objects["Tri"].dgpc.decals]
+    assert [g.nodes["UV"].uv_map for g in groups] == ["Decal", "Decal_2"]
+    assert groups[0].nodes["Image"].image == groups[1].nodes["Image"].image is not None
+
+
+# --- the decal stack in the scripts' output ------------------------------------
+
+OFFSET = (3.0, -1.0, 0.0)  # the Grid's location: records hold object-space points
+
+
+def subdivide(obj):
+    bpy.context.view_layer.objects.active = obj
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="SELECT")
+    bpy.ops.mesh.subdivide(number_cuts=1)
+    bpy.ops.object.mode_set(mode="OBJECT")
+
+
+def test_script_decals_are_in_the_stack_of_the_saved_file(scene, tmp_path):
+    """A batch's decals are recorded as the operator records them: in the saved
+    file they re-apply after a subdivision and can be removed, and the scripts'
+    contract (named layers, attributes, the report) holds."""
+    from dgpc_decal import decal_logic
+
+    grid_object(n=4, h=0.5).location = OFFSET
+    start = str(tmp_path / "start.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=start, copy=True)
+    image = write_png(str(tmp_path / "decal.png"))
+    decals = [{"point": [3.8, -0.2, 0.3], "size": 0.8, "rotation": 30, "image": image},
+              {"vertex": 12, "size": 0.6, "up": [-1, 0, 0], "image": image, "uv_layer": "Back"},  # up -X: 90 degrees
+              {"point": [4.5, 0.5, 0.0], "size": 0.5}]
+    out = str(tmp_path / "out.blend")
+    jobs = tmp_path / "jobs.json"
+    jobs.write_text(json.dumps({"jobs": [{"file": start, "object": "Grid", "output": out, "decals": decals}]}))
+    assert exit_code(["--batch", str(jobs), "--report", str(tmp_path / "report.json")]) == 0
+    report = json.loads((tmp_path / "report.json").read_text())["jobs"][0]
+    assert [d["uv_layer"] for d in report["decals"]] == ["Decal", "Back", "Decal_3"]
+
+    bpy.ops.wm.open_mainfile(filepath=out)
+    obj = bpy.data.objects["Grid"]
+    records = obj.dgpc.decals
+    # (world base point, size, rotation of the image's up from +Y) of each decal
+    placed = [((3.8, -0.2), 0.8, 30.0), ((4.0, 0.0), 0.6, 90.0), ((4.5, 0.5), 0.5, 0.0)]
+    assert [d.name for d in records] == ["Decal", "Back", "Decal_3"] and obj.dgpc.active_index == 2
+    for d, layer, ((x, y), size, _) in zip(records, ["Decal", "Back", "Decal_3"], placed):
+        assert d.kind == "LAYER" and d.user_layer and d.uv_layer == layer and d.tile == 0
+        np.testing.assert_allclose(d.anchor_point, (x - OFFSET[0], y - OFFSET[1], 0.0), atol=1e-6)
+        polygon = np.array([obj.data.vertices[v].co for v in obj.data.polygons[d.anchor_face].vertices])
+        assert decal_logic.distance_to_polygon(polygon, d.anchor_point) < 1e-6
+        assert d.size == pytest.approx(size) and d.aspect == pytest.approx(1.0) and d.opacity == 1.0
+        assert (d.image is not None) == (layer != "Decal_3")
+    assert records[0].rotation == pytest.approx(math.radians(30)) and records[1].rotation == 0.0
+    assert tuple(records[0].up) == (0.0, 0.0, 0.0)  # the default up at the base point
+    np.testing.assert_allclose(records[1].up, (-1.0, 0.0, 0.0))
+    assert os.path.samefile(bpy.path.abspath(records[0].image.filepath), image)
+
+    # Exactly as the operator records a named layer's decal: the same record, the same UVs.
+    bpy.context.view_layer.objects.active = obj
+    bpy.context.scene.cursor.location = (3.8, -0.2, 0.3)
+    assert bpy.ops.dgpc.stamp_decal("EXEC_DEFAULT", uv_layer="Op", image=records[0].image.name, size=0.8,
+                                    rotation=math.radians(30), base="CURSOR", show_result=False) == {"FINISHED"}
+    script, op = obj.dgpc.decals[0], obj.dgpc.decals[3]
+    for key in ("anchor_face", "size", "aspect", "rotation", "opacity", "hide", "kind", "tile", "user_layer",
+                "write_colors", "margin", "eps", "image"):
+        assert getattr(op, key) == getattr(script, key), key
+    for key in ("anchor_point", "up", "extent"):  # float32 fields; the solver's sums may differ in the last bit
+        np.testing.assert_allclose(getattr(op, key), getattr(script, key), atol=1e-6, err_msg=key)
+    np.testing.assert_allclose(corner_uvs(obj.data, "Op"), corner_uvs(obj.data, "Decal"), atol=1e-6)
+    assert bpy.ops.dgpc.remove_decal("EXEC_DEFAULT", index=3) == {"FINISHED"}
+
+    # Re-applied after a subdivision: every decal in place, on the new faces.
+    subdivide(obj)
+    assert len(obj.data.polygons) == 64
+    assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}
+    for d, ((x, y), size, rotation) in zip(obj.dgpc.decals, placed):
+        np.testing.assert_allclose(d.anchor_point, (x - OFFSET[0], y - OFFSET[1], 0.0), atol=1e-6)
+        assert_planar_decal(obj, d.uv_layer, (x, y), size, rotation)
+        for name in (f"{d.uv_layer}_distortion", f"{d.uv_layer}_distance", f"{d.uv_layer}_angle"):
+            assert len(obj.data.attributes[name].data) == len(
+                obj.data.loops if name.endswith("_distortion") else obj.data.vertices), name
+    groups = {d.name: "DGPC Decal " + d.uid for d in obj.dgpc.decals}
+
+    # Removed: its layer, its attributes and its nodes; the others stay.
+    assert bpy.ops.dgpc.remove_decal("EXEC_DEFAULT", index=1) == {"FINISHED"}
+    mesh = obj.data
+    assert [d.name for d in obj.dgpc.decals] == ["Decal", "Decal_3"]
+    assert sorted(l.name for l in mesh.uv_layers) == ["Decal", "Decal_3"]
+    assert not any(name.startswith("Back") for name in mesh.attributes.keys())
+    assert groups["Back"] not in bpy.data.node_groups and groups["Decal"] in bpy.data.node_groups
+    tree = obj.material_slots[0].material.node_tree
+    assert [n.name for n in tree.nodes if n.bl_idname == "ShaderNodeGroup"] == [groups["Decal"]]
+    assert_planar_decal(obj, "Decal", *placed[0])
+
+
+def test_a_bad_layer_name_fails_before_anything_is_written(scene, tmp_path):
+    """Every decal's names are checked before the job writes its first decal: a
+    decal image needs a layer name its material's UV Map node can read."""
+    obj = grid_object(n=4, h=0.5)
+    image = write_png(str(tmp_path / "decal.png"))
+    long_name = "L" * 64  # a UV Map node keeps 63 bytes
+    job = stamp_decal.joblib.parse_job({"object": "Grid", "decals": [
+        {"vertex": 12, "size": 1.0, "image": image}, {"vertex": 6, "size": 1.0, "image": image, "uv_layer": long_name}]},
+        0)
+    record = stamp_decal.execute(job, None)
+    assert record["status"] == "failed"
+    assert record["error"].startswith(f"decals[1]: UV map name '{long_name}' is 64 bytes long; a material's UV Map "
+                                      "node keeps at most 63"), record["error"]
+    assert len(obj.data.uv_layers) == 0 and not obj.dgpc.decals and not obj.material_slots
+    assert not any(name.startswith("Decal") for name in obj.data.attributes.keys())
+    # The same for too many new layers: 6 maps of the user's, a job adding three.
+    for k in range(6):
+        obj.data.uv_layers.new(name=f"UV{k}")
+    job = stamp_decal.joblib.parse_job({"object": "Grid", "decals": [
+        {"vertex": 12, "size": 1.0}, {"vertex": 6, "size": 1.0}, {"vertex": 7, "size": 1.0}]}, 0)
+    record = stamp_decal.execute(job, None)
+    assert record["status"] == "failed" and record["error"].startswith("decals[2]: cannot add UV layer 'Decal_3'")
+    assert len(obj.data.uv_layers) == 6 and not obj.dgpc.decals
 
 
 def test_shards_together_run_every_job_once(scene, tmp_path, capsys):
@@ -358,3 +476,19 @@ def test_a_batch_from_the_command_line(scene, tmp_path):
     assert usage.returncode == 2
     assert [l for l in usage.stderr.splitlines() if l.startswith("stamp_decal:")] == [
         "stamp_decal: error: --shard must be K/N with integers 0 <= K < N, got '2/2'"]
+
+
+def test_the_demo_scene_uses_no_deprecated_api(scene):
+    """demo.py's scene set-up prints no deprecation warning (5.x deprecates
+    Material.use_nodes: bl_compat.ensure_node_tree sets it only where needed)."""
+    import warnings
+
+    import demo
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        suzanne = demo.suzanne_scene()
+    addon_utils.enable("dgpc_decal", default_set=False)  # the set-up starts from factory settings
+    assert [str(w.message) for w in caught if issubclass(w.category, DeprecationWarning)] == []
+    colour = suzanne.data.materials["Skin"].node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value
+    assert tuple(colour) == pytest.approx((0.35, 0.45, 0.6, 1.0))

@@ -282,6 +282,73 @@ def test_32_overlapping_decals(scene):
     assert name not in bpy.data.objects
 
 
+def room_for_one_layer(obj):
+    """Six UV maps of the user's: the add-on may make 8 - 6 - 1 = 1 layer."""
+    for k in range(6):
+        obj.data.uv_layers.new(name=f"UV{k}")
+
+
+def decal_objects(obj):
+    return sorted(o.name for o in bpy.data.objects if o.get("dgpc_decal_of") == obj.name)
+
+
+def test_decals_made_objects_for_want_of_room_go_back_into_a_layer_on_reapply(scene):
+    obj = grid_object(n=10, h=0.2)  # 2 x 2
+    room_for_one_layer(obj)
+    three_decals(scene, obj)  # at x = 0.8, 1.0, 1.2: they overlap
+    decals = obj.dgpc.decals
+    assert [(d.kind, d.object_reason) for d in decals[1:]] == [("OBJECT", "NO_ROOM")] * 2
+    assert decals[0].kind == "LAYER" and chain(obj) == ["Red"]
+    green_object = decals[1].decal_object.name
+    # Red moves away from Green: now Green has room in the layer, Blue (on Green) still not.
+    assert bpy.ops.dgpc.edit_decal("EXEC_DEFAULT", index=0, location=(0.3, 0.3, 0.0), size=0.4) == {"FINISHED"}
+    assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}
+    assert decal_names(obj) == ["Red", "Green", "Blue"]  # the stacking order stays
+    assert [d.kind for d in decals] == ["LAYER", "LAYER", "OBJECT"]
+    assert decals[1].uv_layer == "DGPC Decals 1" and decals[1].tile != decals[0].tile
+    assert green_object not in bpy.data.objects and decals[1].decal_object is None
+    assert decal_objects(obj) == [decals[2].decal_object.name]
+    assert chain(obj) == ["Red", "Green"]  # in the material, in stacking order
+    uv = corner_uvs(obj.data, "DGPC Decals 1")
+    co = np.array([tuple(obj.data.vertices[l.vertex_index].co) for l in obj.data.loops])
+    green = ~np.all(uv == -1.0, axis=1) & (np.abs(uv[:, 0] - decals[1].tile - 0.5) < 1.0)
+    assert green.any()
+    np.testing.assert_allclose(uv[green, 0] - decals[1].tile, 0.5 + (co[green, 0] - 1.0) / 0.6, atol=1e-5)
+    np.testing.assert_allclose(uv[green, 1], 0.5 + (co[green, 1] - 1.0) / 0.6, atol=1e-5)
+    # Removing Green makes room for Blue, and moving a decal with room (an edit) does too.
+    assert bpy.ops.dgpc.remove_decal("EXEC_DEFAULT", index=1) == {"FINISHED"}
+    assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}
+    assert [d.kind for d in decals] == ["LAYER", "LAYER"] and decal_objects(obj) == []
+    assert decal_names(obj) == ["Red", "Blue"] and chain(obj) == ["Red", "Blue"]
+
+
+def test_an_edit_that_makes_room_puts_the_decal_into_a_layer(scene):
+    obj = grid_object(n=10, h=0.2)
+    room_for_one_layer(obj)
+    three_decals(scene, obj)
+    assert obj.dgpc.decals[2].kind == "OBJECT"
+    assert bpy.ops.dgpc.edit_decal("EXEC_DEFAULT", index=2, location=(1.7, 1.7, 0.0), size=0.4) == {"FINISHED"}
+    blue = obj.dgpc.decals[2]
+    assert blue.kind == "LAYER" and blue.uv_layer == "DGPC Decals 1"
+    assert len(decal_objects(obj)) == 1  # Green's
+    assert chain(obj) == ["Red", "Blue"]
+
+
+def test_an_extracted_decal_stays_an_object_on_reapply(scene):
+    obj = grid_object(n=8, h=0.25)
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=1.0, image=solid_image("Red", (1, 0, 0, 1)).name) == {"FINISHED"}
+    assert bpy.ops.dgpc.extract_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
+    decal = obj.dgpc.decals[0]
+    assert (decal.kind, decal.object_reason) == ("OBJECT", "EXTRACTED")
+    assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}  # every layer has room: it stays
+    decal = obj.dgpc.decals[0]
+    assert decal.kind == "OBJECT" and decal.decal_object is not None and len(decal_objects(obj)) == 1
+    assert not any(l.name.startswith("DGPC Decals") for l in obj.data.uv_layers) and chain(obj) == []
+    assert bpy.ops.dgpc.edit_decal("EXEC_DEFAULT", index=0, location=(0.6, 0.6, 0.0)) == {"FINISHED"}
+    assert obj.dgpc.decals[0].kind == "OBJECT" and len(decal_objects(obj)) == 1  # an edit keeps it too
+
+
 def test_extract_as_object(scene):
     obj = grid_object(n=8, h=0.25)
     scene.cursor.location = (1.0, 1.0, 0.0)

@@ -230,3 +230,21 @@ def test_pool_without_a_worker_fails_each_job(tmp_path):
                   lambda i, message, s: {"index": i, "error": message})
     assert sorted(r["index"] for r in got) == [1, 4]
     assert all(r["error"].startswith("cannot start a worker:") for r in got)
+
+
+def test_pool_closes_its_workers_pipes(tmp_path):
+    """No worker's pipe is left to the garbage collector (a ResourceWarning), for
+    workers that finish and for one that crashes."""
+    import gc
+    import warnings
+
+    script = tmp_path / "worker.py"
+    script.write_text(FAKE_WORKER)
+    got = []
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ResourceWarning)
+        jobs.run_pool([0, 2, 3, 5], 2, [sys.executable, str(script)], got.append, None,
+                      lambda i, message, s: {"index": i, "status": "failed"})
+        gc.collect()
+    assert sorted(r["index"] for r in got) == [0, 2, 3, 5]
+    assert [str(w.message) for w in caught if issubclass(w.category, ResourceWarning)] == []
