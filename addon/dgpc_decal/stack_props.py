@@ -29,6 +29,8 @@ def _image_changed(self, context):
     from . import decal_material
 
     if self.kind == "LAYER":
+        if not self.uv_layer:  # a record being made (the stamp chains it once placed; a refused one, never)
+            return
         obj = self.id_data  # the stack's object: a decal that gets (or loses) its image joins (or leaves) the chain
         if isinstance(obj, bpy.types.Object) and obj.type == "MESH":
             decal_material.restack(obj, obj.dgpc.decals)

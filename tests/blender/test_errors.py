@@ -81,6 +81,23 @@ def test_a_ninth_uv_map_is_refused(scene):
     assert len(obj.data.uv_layers) == 8
 
 
+def test_a_decal_image_needs_a_layer_name_its_material_can_read(scene):
+    # A material's UV Map node keeps 63 bytes of a name in every version; 5.x meshes keep
+    # any length, 3.4 and 4.x refuse the layer itself. Either way nothing is written.
+    obj = grid_object(n=2)
+    bpy.data.images.new("Logo", 4, 4)
+    name = "L" * 64
+    with pytest.raises(RuntimeError, match=f"name '{name}' is 64 bytes long"):
+        stamp(size=1.0, base="CURSOR", uv_layer=name, image="Logo")
+    assert untouched(obj.data, name), list(obj.data.uv_layers.keys())
+    assert not obj.dgpc.decals, [d.name for d in obj.dgpc.decals]
+    assert not obj.material_slots
+    from dgpc_decal import bl_compat
+
+    if bl_compat.ATTRIBUTE_NAME_MAX_BYTES is None:  # 5.x: 63 bytes are fine (3.4 and 4.x: see the limits above)
+        assert stamp(size=1.0, base="CURSOR", uv_layer=name[:63], image="Logo") == {"FINISHED"}
+
+
 def test_unexpected_errors_are_reported_not_raised(scene, monkeypatch):
     from dgpc_decal import stack
 

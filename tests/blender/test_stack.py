@@ -363,40 +363,125 @@ def test_extract_as_object(scene):
 # === No surprises
 
 
-def test_shared_mesh_warns_and_can_be_made_single_user(scene):
+def reports(capsys):
+    """The reports of the operators run since the last call, as (level, message).
+    After an operator called from Python, Blender writes its reports to sys.stdout as
+    "Info: ...", "Warning: ...", "Error: ..." (3.4, 4.5 and 5.2 alike); an error
+    report also becomes the RuntimeError that bpy.ops raises."""
+    levels = {"Info": "INFO", "Warning": "WARNING", "Error": "ERROR"}
+    out = []
+    for line in capsys.readouterr().out.splitlines():
+        level, _, message = line.partition(": ")
+        if level in levels and message:
+            out.append((levels[level], message))
+    return out
+
+
+class _Layout:
+    """A stand-in for a panel's layout that records the operators it offers."""
+
+    def __init__(self, offered):
+        self.offered = offered
+
+    def operator(self, idname, **kwargs):
+        self.offered.append(idname)
+        return type("Props", (), {})()
+
+    def __getattr__(self, name):  # column(), row(), box(), prop(), label(), ...
+        return lambda *args, **kwargs: self
+
+
+def panel_offers(panel, obj):
+    from types import SimpleNamespace
+
+    offered = []
+    panel.draw(SimpleNamespace(layout=_Layout(offered)), SimpleNamespace(scene=bpy.context.scene, active_object=obj))
+    return offered
+
+
+def test_shared_mesh_warns_and_offers_to_make_it_single_user(scene, capsys):
+    from dgpc_decal import ui
+
     obj = grid_object(n=4, h=0.5)
     twin = bpy.data.objects.new("Twin", obj.data)
     scene.collection.objects.link(twin)
-    from dgpc_decal import stack
-
-    assert any("shared by 2 objects" in w for w in stack.geometry_warnings(obj))
+    assert "dgpc.make_single_user" in panel_offers(ui.DGPC_PT_main, obj)  # the panel's offer
     scene.cursor.location = (1.0, 1.0, 0.0)
-    assert stamp(size=0.8, single_user=True) == {"FINISHED"}
-    assert obj.data is not twin.data and "DGPC Decals 1" in obj.data.uv_layers
-    assert "DGPC Decals 1" not in twin.data.uv_layers
-
-
-def test_modifiers_are_reported_as_the_cage(scene):
-    from dgpc_decal import stack
-
-    obj = grid_object(n=4, h=0.5)
-    obj.modifiers.new("Subdivision", "SUBSURF")
-    assert any("without its modifiers (Subdivision)" in w for w in stack.geometry_warnings(obj))
-    scene.cursor.location = (1.0, 1.0, 0.0)
+    reports(capsys)
     assert stamp(size=0.8) == {"FINISHED"}
+    assert ("WARNING", "mesh 'Grid' is shared by 2 objects: the decal shows on all of them "
+                       "(turn on Make Single User to give this object its own)") in reports(capsys)
+    assert stamp(size=0.8, single_user=True) == {"FINISHED"}  # the operator's offer, taken
+    said = reports(capsys)
+    assert ("WARNING", f"'Grid' now has its own mesh '{obj.data.name}'") in said
+    assert not any("shared by" in message for _, message in said)
+    assert obj.data is not twin.data and len(obj.dgpc.decals) == 2
+    assert "dgpc.make_single_user" not in panel_offers(ui.DGPC_PT_main, obj)
+    assert [l.name for l in twin.data.uv_layers] == ["DGPC Decals 1"]  # the first decal only: it was shared then
+    assert len(obj.data.uv_layers) == 2
 
 
-def test_selected_vertex_needs_one_vertex(scene):
+def test_modifiers_are_reported_and_the_decal_is_computed_on_the_cage(scene, capsys):
+    obj = grid_object(n=4, h=0.5)  # 2 x 2 in z = 0
+    obj.modifiers.new("Subdivision", "SUBSURF")
+    displace = obj.modifiers.new("Displace", "DISPLACE")  # no texture: every vertex 0.25 along +z
+    displace.strength, displace.mid_level = 0.5, 0.5
+    scene.cursor.location = (1.0, 1.0, 0.25)  # on the surface the user sees
+    reports(capsys)
+    assert stamp(size=0.8) == {"FINISHED"}
+    said = reports(capsys)
+    assert ("WARNING", "the decal is computed on the mesh without its modifiers (Subdivision, Displace); "
+                       "the stretch describes that cage, not the result you see") in said
+    # Computed on the cage: its 16 faces and their corners, at the cage's point below the cursor.
+    decal = obj.dgpc.decals[0]
+    assert np.allclose(decal.anchor_point, (1.0, 1.0, 0.0), atol=1e-6)
+    uv = corner_uvs(obj.data, decal.uv_layer)
+    co = np.array([tuple(obj.data.vertices[l.vertex_index].co) for l in obj.data.loops])
+    assert len(uv) == 64
+    mine = ~np.all(uv == -1.0, axis=1)
+    assert mine.any()
+    np.testing.assert_allclose(uv[mine] - [decal.tile, 0.0], 0.5 + (co[mine, :2] - 1.0) / 0.8, atol=1e-6)
+    # Without modifiers (or with them off in the viewport) nothing is said.
+    for m in obj.modifiers:
+        m.show_viewport = False
+    assert stamp(size=0.8) == {"FINISHED"}
+    assert not any("modifiers" in message for _, message in reports(capsys))
+
+
+def test_selected_vertex_needs_one_vertex(scene, capsys):
+    import bmesh
+
     obj = grid_object(n=4, h=0.5)
     for v in obj.data.vertices:
         v.select = True  # a fresh primitive: every vertex selected
+    reports(capsys)
+    many = ("Base 'Selected Vertex': 25 vertices are selected and none is active; select one vertex in Edit Mode, "
+            "or use the 3D Cursor")
     with pytest.raises(RuntimeError, match="25 vertices are selected and none is active"):
         stamp(size=0.8, base="VERTEX")
+    assert ("ERROR", many) in reports(capsys)
     for v in obj.data.vertices:
         v.select = False
     with pytest.raises(RuntimeError, match="no vertex is selected"):
         stamp(size=0.8, base="VERTEX")
-    obj.data.vertices[12].select = True
+    assert ("ERROR", "Base 'Selected Vertex': no vertex is selected; select one in Edit Mode, or use the 3D Cursor") \
+        in reports(capsys)
+    # Edit Mode: two selected, none active.
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="DESELECT")
+    bm = bmesh.from_edit_mesh(obj.data)
+    bm.verts.ensure_lookup_table()
+    bm.select_history.clear()
+    for k in (6, 18):
+        bm.verts[k].select = True
+    bmesh.update_edit_mesh(obj.data)
+    with pytest.raises(RuntimeError, match="2 vertices are selected and none is active"):
+        stamp(size=0.8, base="VERTEX")
+    assert ("ERROR", many.replace("25", "2")) in reports(capsys)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    assert not obj.dgpc.decals and not obj.data.uv_layers  # refused: nothing written
+    for v in obj.data.vertices:
+        v.select = v.index == 12
     assert stamp(size=0.8, base="VERTEX") == {"FINISHED"}
     assert np.allclose(obj.dgpc.decals[0].anchor_point, obj.data.vertices[12].co)
 
