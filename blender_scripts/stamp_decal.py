@@ -86,7 +86,7 @@ def parse(argv):
     where.add_argument("--point", type=float, nargs=3, metavar=("X", "Y", "Z"),
                        help="at the surface point nearest X Y Z")
     where.add_argument("--vertex", type=int, help="at vertex K")
-    p.add_argument("--size", type=float, help="world size of the decal square")
+    p.add_argument("--size", type=float, help="world size of the decal's long side (the image gives its aspect)")
     p.add_argument("--rotation", type=float, help="degrees, counter-clockwise")
     p.add_argument("--up", type=float, nargs=3, metavar=("X", "Y", "Z"), help="world up (default +Z, or +Y)")
     p.add_argument("--uv-layer", help="UV layer to write (default Decal)")
