@@ -247,7 +247,7 @@ def stamp_recorded(obj, decal: joblib.Decal, settings: dict) -> tuple:
 
     where = {"vertex": decal.vertex} if decal.base == "VERTEX" else {
         "point": tuple(decal.point) if decal.base == "POINT" else tuple(bpy.context.scene.cursor.location)}
-    record, report = stack.stamp(obj, settings, where)
+    record, report = stack.stamp(obj, settings, where, strict_up=True)  # a given up along the normal fails
     for warning in report.warnings:
         print(f"stamp_decal: warning: {decal.uv_layer}: {warning}", file=sys.stderr)
     print(f"stamp_decal: stamped '{decal.uv_layer}' on {obj.name}: {report.covered_faces} faces, "

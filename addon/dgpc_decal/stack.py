@@ -362,18 +362,24 @@ def _make_decal_object(obj, decal, patch, wm: WorldMesh, reason: str):
 
 
 def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_layer: dict | None = None,
-          make_active: bool = False, force_object: bool = False, before_write=None) -> Report:
+          make_active: bool = False, force_object: bool = False, before_write=None, strict_up: bool = False) -> Report:
     """Compute the decal at its anchor (or at `source`) and write it where it fits:
     its named layer, else the first shared layer with room, else a mesh-decal
     object. A decal extracted as an object on request stays one (`force_object`
     extracts). The record's anchor, extent and layer follow. `before_write` runs
-    once the computation has succeeded, before anything is written."""
+    once the computation has succeeded, before anything is written. `strict_up`: an up
+    along the surface normal is refused (the scripts' explicit up) rather than replaced
+    by the default up (a view looking straight at the surface)."""
     entry = wm.entry()
     if source is None:
         source = anchor_source(decal, wm, entry)
     patch = decal_compute.compute_patch(entry, source, shape_of(decal, wm), with_sigma=True)
     if len(patch.faces) == 0 and not decal.user_layer:
         raise ValueError(f"decal '{decal.name}' covers no face there")
+    up = shape_of(decal, wm).up
+    if strict_up and up is not None and np.linalg.norm(np.cross(up, patch.normal)) <= 1e-6 * np.linalg.norm(
+            up) * np.linalg.norm(patch.normal):  # where decal_compute would put the default up instead
+        raise ValueError("up direction is parallel to the surface normal at the base point")
     if decal.user_layer:  # refused names are refused before anything is written
         names = stamping.attribute_names(decal.uv_layer)
         bl_mesh.check_names(obj.data, decal.uv_layer, names[0] if decal.write_colors else None, names[1:])
@@ -487,9 +493,9 @@ def extract(obj, index: int) -> Report:
     return report
 
 
-def stamp(obj, decal_settings: dict, where: dict, make_active: bool = False, edit=None):
+def stamp(obj, decal_settings: dict, where: dict, make_active: bool = False, edit=None, strict_up: bool = False):
     """A new decal (or `edit`, an existing record, moved) at `where` ({'point': world}
-    or {'vertex': k}). Returns (decal, report)."""
+    or {'vertex': k}). Returns (decal, report). `strict_up`: see place()."""
     with object_mode(obj):
         wm = world_mesh(obj)
         entry = wm.entry()
@@ -517,7 +523,8 @@ def stamp(obj, decal_settings: dict, where: dict, make_active: bool = False, edi
             elif created:
                 decal.user_layer = False
             moved = (lambda: unplace(obj, old, wm, keep_user_layer=True)) if old is not None else None
-            report = place(obj, decal, wm, source=source, make_active=make_active, before_write=moved)
+            report = place(obj, decal, wm, source=source, make_active=make_active, before_write=moved,
+                           strict_up=strict_up)
         except Exception:
             if created:
                 obj.dgpc.decals.remove(len(obj.dgpc.decals) - 1)

@@ -416,6 +416,20 @@ def test_errors_exit_non_zero_with_one_line(scene, capsys, args, message, tmp_pa
     assert record["status"] == "failed" and message in record["error"] and record["file"] is None
 
 
+def test_an_up_along_the_surface_normal_is_refused(scene, capsys, tmp_path):
+    """A script's explicit up fixes the image's orientation: along the normal it fixes
+    none, and the decal fails (the GUI's view up falls back to the default instead)."""
+    obj = grid_object(n=4, h=0.5)
+    report = tmp_path / "r.json"
+    assert exit_code(["--object", "Grid", "--vertex", "12", "--size", "1", "--up", "0", "0", "-2",
+                      "--report", str(report)]) == 1
+    (record,) = json.loads(report.read_text())["jobs"]
+    assert record["error"] == "up direction is parallel to the surface normal at the base point"
+    assert len(obj.data.uv_layers) == 0 and not obj.dgpc.decals
+    assert exit_code(["--object", "Grid", "--vertex", "12", "--size", "1", "--up", "0", "1", "-2"]) == 0
+    assert_planar_decal(obj, "Decal", (1.0, 1.0), 1.0)  # up's part along the surface: +Y
+
+
 @pytest.mark.skipif(not os.path.basename(bpy.app.binary_path or "").startswith("blender"),
                     reason="needs a Blender executable (the bpy module has none)")
 def test_the_command_line_as_pipelines_run_it(scene, tmp_path):
