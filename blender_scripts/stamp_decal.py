@@ -25,6 +25,9 @@ one also a line `stamp_decal: error: job I: ...`. Exit code 0: every job
 succeeded; 1: some job failed (the others still ran); 2: a usage error (a bad
 argument or jobs file, named in one line; no job ran). Points and up are in
 world space, the size is in world units, rotation in degrees, counter-clockwise.
+Every decal is recorded in its object's decal stack (obj.dgpc.decals) as the
+operator dgpc.stamp_decal(uv_layer=...) records it, so that the saved file's
+decals can be edited, moved, re-applied and removed in Blender.
 """
 
 import argparse
@@ -312,8 +315,8 @@ def execute(job: joblib.Job, base: str | None) -> dict:
     """Runs one job and returns its report record (file as in the job). base: the
     file a job without "file" starts from, or None to stamp the open file as it is."""
     start = time.perf_counter()
-    ensure_registered()
     try:
+        ensure_registered()
         start_file = job.file or base
         if start_file:
             open_fresh(start_file)
