@@ -251,11 +251,30 @@ def stamp_recorded(obj, decal: joblib.Decal, settings: dict) -> tuple:
     where = {"vertex": decal.vertex} if decal.base == "VERTEX" else {
         "point": tuple(decal.point) if decal.base == "POINT" else tuple(bpy.context.scene.cursor.location)}
     record, report = stack.stamp(obj, settings, where, strict_up=True)  # a given up along the normal fails
+    drop_unrecorded_nodes(obj, decal.uv_layer)
     for warning in report.warnings:
         print(f"stamp_decal: warning: {decal.uv_layer}: {warning}", file=sys.stderr)
     print(f"stamp_decal: stamped '{decal.uv_layer}' on {obj.name}: {report.covered_faces} faces, "
           f"max |sigma| {report.largest_abs_sigma:.3f}, source {report.source.get('kind', '?')}", flush=True)
     return decal.uv_layer, int(report.covered_faces), float(report.largest_abs_sigma)
+
+
+def drop_unrecorded_nodes(obj, uv_layer: str) -> None:
+    """Files these scripts wrote before decals were recorded mix a layer's image with
+    four loose nodes (UV Map, Image, Principled, Mix; material.py's): the layer's decal
+    now has its node group, so they go, and what they mixed over is linked on."""
+    for slot in obj.material_slots:
+        tree = slot.material.node_tree if slot.material else None
+        if tree is None:
+            continue
+        nodes = [n for n in tree.nodes if n.get(material.TAG, "").partition(":")[2] == uv_layer]
+        for mix in (n for n in nodes if n.get(material.TAG, "").startswith("Mix:")):
+            below = mix.inputs[1].links[0].from_socket if mix.inputs[1].is_linked else None
+            for link in list(mix.outputs[0].links):
+                if below is not None:
+                    tree.links.new(below, link.to_socket)
+        for node in nodes:
+            tree.nodes.remove(node)
 
 
 def bake_job(obj, job: joblib.Job):

@@ -295,6 +295,31 @@ def test_script_decals_are_in_the_stack_of_the_saved_file(scene, tmp_path):
     assert_planar_decal(obj, "Decal", *placed[0])
 
 
+def test_restamping_a_file_from_before_the_stack_replaces_its_loose_nodes(scene, tmp_path):
+    """A layer these scripts stamped before decals were recorded has material.py's four
+    nodes; stamped again, the decal is recorded and its node group alone shows it."""
+    from dgpc_decal import core, material, stamping
+
+    obj = grid_object(n=4, h=0.5)
+    old = bpy.data.images.load(write_png(str(tmp_path / "old.png")))
+    for layer in ("Decal", "Other"):  # what the scripts did then
+        stamping.stamp_object(obj, stamping.StampRequest(core.StampSettings(size=1.0), uv_layer=layer, base="VERTEX",
+                                                         vertex=12))
+        material.add_decal_layer(obj, old, layer)
+    tree = obj.material_slots[0].material.node_tree
+    base = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled" and material.TAG not in n)
+    new = write_png(str(tmp_path / "new.png"))
+    assert exit_code(["--object", "Grid", "--vertex", "12", "--size", "1", "--image", new]) == 0
+    (decal,) = obj.dgpc.decals
+    assert not [n.name for n in tree.nodes if n.get(material.TAG, "").endswith(":Decal")]
+    # output <- the decal's group <- Other's loose Mix <- the base shader
+    output = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    group = output.inputs["Surface"].links[0].from_node
+    assert group.name == "DGPC Decal " + decal.uid
+    other = group.inputs[0].links[0].from_node
+    assert other.get(material.TAG) == "Mix:Other" and other.inputs[1].links[0].from_node == base
+
+
 def test_a_bad_layer_name_fails_before_anything_is_written(scene, tmp_path):
     """Every decal's names are checked before the job writes its first decal: a
     decal image needs a layer name its material's UV Map node can read."""
