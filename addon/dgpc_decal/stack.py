@@ -215,7 +215,9 @@ def anchor_source(decal, wm: WorldMesh, entry) -> dict:
 
 def unplace(obj, decal, wm: WorldMesh | None = None, keep_user_layer: bool = False) -> None:
     """Take the decal's UVs, colours and mesh-decal object off (its record and node group
-    stay). `keep_user_layer`: a named layer stays, to be written over at once."""
+    stay). `keep_user_layer`: the decal is written again at once, so a named layer and
+    the colour attribute stay, to be written over (place() removes the colours if it
+    writes none): making a corner attribute costs more than writing it."""
     mesh = obj.data
     if decal.kind == "OBJECT":
         other = decal.decal_object
@@ -229,7 +231,8 @@ def unplace(obj, decal, wm: WorldMesh | None = None, keep_user_layer: bool = Fal
                     bpy.data.materials.remove(m)
         decal.decal_object = None
         return
-    _remove_attribute(mesh, colour_name(decal))
+    if not keep_user_layer:
+        _remove_attribute(mesh, colour_name(decal))
     if not decal.uv_layer or mesh.uv_layers.get(decal.uv_layer) is None:
         return
     if decal.user_layer:
@@ -401,12 +404,10 @@ def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_lay
         decal.kind = "LAYER"
         if not _write_layer(obj, decal, patch, wm, occupied_by_layer, make_active):
             _make_decal_object(obj, decal, patch, wm, "NO_ROOM")
-    if decal.kind == "LAYER":
-        if decal.write_colors:
-            name = colour_name(decal)
-            bl_mesh.write_corner_colors(mesh, name, _colours(patch, len(wm.local.corner_vertices)))
-        else:
-            _remove_attribute(mesh, colour_name(decal))  # a stale colour of this decal
+    if decal.kind == "LAYER" and decal.write_colors:
+        bl_mesh.write_corner_colors(mesh, colour_name(decal), _colours(patch, len(wm.local.corner_vertices)))
+    else:
+        _remove_attribute(mesh, colour_name(decal))  # a stale colour of this decal (or of its layer, now an object)
     mesh.update()
     unfolded = np.abs(patch.sigma[~patch.folded]) if patch.sigma is not None else np.zeros(0)
     report = Report(len(patch.faces), patch.max_abs_sigma, largest_abs_sigma=float(unfolded.max(initial=0.0)),

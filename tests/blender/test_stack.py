@@ -334,6 +334,21 @@ def test_an_edit_that_makes_room_puts_the_decal_into_a_layer(scene):
     assert chain(obj) == ["Red", "Blue"]
 
 
+def test_a_decal_moved_where_it_becomes_an_object_keeps_no_colours(scene):
+    obj = grid_object(n=10, h=0.2)
+    room_for_one_layer(obj)
+    for point in ((0.5, 0.5, 0.0), (1.5, 1.5, 0.0)):  # apart: one layer, two tiles
+        scene.cursor.location = point
+        assert stamp(size=0.4, write_colors=True) == {"FINISHED"}
+    second = obj.dgpc.decals[1]
+    name = f"DGPC {second.uid}_distortion"
+    assert second.kind == "LAYER" and name in obj.data.attributes
+    assert bpy.ops.dgpc.edit_decal("EXEC_DEFAULT", index=1, location=(1.4, 1.5, 0.0)) == {"FINISHED"}
+    assert obj.dgpc.decals[1].kind == "LAYER" and name in obj.data.attributes  # moved, still with room
+    assert bpy.ops.dgpc.edit_decal("EXEC_DEFAULT", index=1, location=(0.6, 0.5, 0.0)) == {"FINISHED"}
+    assert obj.dgpc.decals[1].kind == "OBJECT" and name not in obj.data.attributes  # on the first: no room
+
+
 def test_an_extracted_decal_stays_an_object_on_reapply(scene):
     obj = grid_object(n=8, h=0.25)
     scene.cursor.location = (1.0, 1.0, 0.0)
