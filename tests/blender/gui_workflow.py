@@ -18,6 +18,7 @@ DGPC_ADDON_ZIP the add-on comes from DGPC_ADDON_PATH. Exits 0 when every check p
 
 import math
 import os
+import shutil
 import sys
 import tempfile
 import traceback
@@ -314,9 +315,11 @@ def driver():
         except StopIteration:
             failed = [c for c in checks if not c[1]]
             print(f"gui_workflow: {len(checks) - len(failed)} of {len(checks)} checks passed", flush=True)
+            shutil.rmtree(WORK, ignore_errors=True)
             os._exit(1 if failed or not checks else 0)
         except Exception:  # noqa: BLE001
             traceback.print_exc()
+            shutil.rmtree(WORK, ignore_errors=True)
             os._exit(1)
 
     return tick
