@@ -34,6 +34,9 @@ if not (ADDON_ZIP and os.path.isfile(ADDON_ZIP)):
 import numpy as np  # noqa: E402
 from mathutils import Quaternion, Vector  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from test_stack import chain  # noqa: E402  (the material's decal chain, read as the background tests read it)
+
 checks = []
 WORK = tempfile.mkdtemp(prefix="dgpc_gui_workflow_")
 
@@ -116,17 +119,6 @@ def solid_png(name, colour):
 
 def world_of(obj, decal):
     return np.array(obj.matrix_world @ Vector(decal.anchor_point))
-
-
-def chain(obj):
-    """Decal names from the bottom of the material's chain to its top."""
-    tree = obj.material_slots[0].material.node_tree
-    output = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial" and n.is_active_output)
-    names, link = [], output.inputs["Surface"].links[0]
-    while link is not None and link.from_node.bl_idname == "ShaderNodeGroup":
-        names.append(link.from_node.label)
-        link = link.from_node.inputs[0].links[0] if link.from_node.inputs[0].is_linked else None
-    return names[::-1]
 
 
 def place_live(point, wheel=0):
