@@ -10,3 +10,9 @@ add_executable(dgpc_bench_relax bench_relax.cpp)
 target_link_libraries(dgpc_bench_relax PRIVATE dgpc)
 set_target_properties(dgpc_bench_relax PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_options(dgpc_bench_relax PRIVATE -Wall -Wextra)
+
+# Live placement (issue 10): one mouse move's solver query and preview pass.
+add_executable(dgpc_bench_place bench_place.cpp)
+target_link_libraries(dgpc_bench_place PRIVATE dgpc)
+set_target_properties(dgpc_bench_place PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_compile_options(dgpc_bench_place PRIVATE -Wall -Wextra)

@@ -77,9 +77,13 @@ def resolve_source(entry, point=None, vertex=None, face=None) -> dict:
     return {"face": hit["face"], "point": hit["point"]}
 
 
-def decal_polar(entry, source: dict, shape: DecalShape):
+def decal_polar(entry, source: dict, shape: DecalShape, window: bool = False):
     """Geodesic polar coordinates over the decal's reach, theta = 0 along its right;
-    and the surface normal at the source."""
+    and the surface normal at the source.
+
+    window=True (the live preview) limits the query to the decal's rectangle (with
+    the margin) instead of its circumscribed disk: the faces meeting it come whole
+    with the disk query's values (README, "Guarantees"), for about 60 % of the work."""
     dgpc = native.load()
     decal_logic.decal_extent(shape.size, shape.aspect)  # refuses a bad size or aspect
     solver = entry.solver
@@ -90,7 +94,15 @@ def decal_polar(entry, source: dict, shape: DecalShape):
         up = core.default_up(normal)  # the view looks straight along the normal
     right = dgpc.decal_right(up, normal)
     radius = decal_logic.reach_radius(shape.size, shape.aspect, shape.margin)
-    polar = solver.compute(**source, direction=right, max_distance=radius, eps=shape.eps, cover_faces=True)
+    limit = None
+    if window:
+        width, height = decal_logic.decal_extent(shape.size, shape.aspect)
+        # decal_preview's rectangle: rotation as it is given there, grown by the margin
+        # within which it keeps folded faces.
+        limit = (0.5 * width * (1.0 + shape.margin), 0.5 * height * (1.0 + shape.margin),
+                 -shape.rotation if shape.mirror else shape.rotation)
+    polar = solver.compute(**source, direction=right, max_distance=radius, eps=shape.eps, cover_faces=True,
+                           window=limit)
     return polar, np.asarray(normal, dtype=float)
 
 
@@ -178,7 +190,7 @@ class Placer:
         t0 = clock()
         source = resolve_source(self.entry, point=point)
         t1 = clock()
-        polar, normal = decal_polar(self.entry, source, shape)
+        polar, normal = decal_polar(self.entry, source, shape, window=True)
         t2 = clock()
         out = dgpc.decal_preview(self.entry.mesh, polar, shape.size,
                                  -shape.rotation if shape.mirror else shape.rotation, shape.aspect, shape.mirror,

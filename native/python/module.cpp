@@ -11,6 +11,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "dgpc/errors.h"
@@ -102,11 +103,22 @@ using LockedGraph = Locked<dgpc::GraphDistanceSolver>;
 template <class Solver>
 dgpc::PolarCoordinates compute_polar(Locked<Solver>& locked, const py::object& vertex, const py::object& edge,
                                      const py::object& face, const py::object& point, const py::object& direction,
-                                     const py::object& max_distance, const py::object& eps, bool cover_faces) {
+                                     const py::object& max_distance, const py::object& eps, bool cover_faces,
+                                     const py::object& window) {
   dgpc::GeodesicPolarOptions options;
   options.max_distance = to_real(max_distance, "max_distance");
   options.eps = to_real(eps, "eps");
   options.cover_faces = cover_faces;
+  if (!window.is_none()) {
+    if constexpr (!std::is_same_v<Solver, dgpc::GeodesicPolarSolver>)
+      throw dgpc::InvalidInput("window is an option of the DGPC solver only");
+    if (!py::isinstance<py::sequence>(window) || py::isinstance<py::str>(window) ||
+        py::len(py::reinterpret_borrow<py::sequence>(window)) != 3)
+      throw dgpc::InvalidInput("window must be (half_u, half_v, rotation)");
+    const py::sequence w = py::reinterpret_borrow<py::sequence>(window);
+    options.window = dgpc::PolarWindow{to_real(w[0], "window half_u"), to_real(w[1], "window half_v"),
+                                       to_real(w[2], "window rotation")};
+  }
   if (!direction.is_none()) options.direction = to_vec3(direction, "direction");
   const dgpc::Source source = make_source(vertex, edge, face, point);
   py::gil_scoped_release release;
@@ -121,7 +133,7 @@ void def_polar_compute(py::class_<Locked<Solver>>& cls, const char* doc) {
   const dgpc::GeodesicPolarOptions defaults;
   cls.def("compute", &compute_polar<Solver>, "vertex"_a = py::none(), "edge"_a = py::none(), "face"_a = py::none(),
           "point"_a = py::none(), "direction"_a = py::none(), "max_distance"_a = defaults.max_distance,
-          "eps"_a = defaults.eps, "cover_faces"_a = defaults.cover_faces, doc);
+          "eps"_a = defaults.eps, "cover_faces"_a = defaults.cover_faces, "window"_a = py::none(), doc);
 }
 
 py::dict surface_point_dict(const dgpc::SurfacePoint& s) {
@@ -311,7 +323,11 @@ Raises ValueError naming the face or vertex at fault.)")
 or face=F with point=(x, y, z) on it. With vertex= or edge=, face=F names the face the point was
 picked on: at a bow-tie vertex or a non-manifold edge it picks that face's side. direction=(x, y, z) puts theta = 0 along it (projected).
 Vertices beyond max_distance get values but are not expanded; cover_faces=True also completes
-every face reaching into the radius. Returns PolarCoordinates. Raises ValueError on bad input.)");
+every face reaching into the radius. window=(half_u, half_v, rotation) expands only the nodes whose polar
+point (r cos(theta - rotation), r sin(theta - rotation)) lies within that rectangle grown by 2 h (h the
+largest half perimeter of their faces) and reports only those: a decal's rectangle costs its own area,
+with the disk query's values at every vertex of every face meeting it. Returns PolarCoordinates.
+Raises ValueError on bad input.)");
 
   py::class_<LockedExpMap> expmap(m, "ExpMapSolver", py::module_local(),
                                   "The discrete exponential map of Schmidt, Grimm & Wyvill 2006, the baseline DGPC "

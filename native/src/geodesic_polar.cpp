@@ -315,12 +315,17 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
       if (heap_.top_key() > stop_) break;
     }
     const int j = heap_.pop();
-    ++popped_;
-    ++nodes_[j].expansions;
     // Large meshes make this loop wait on memory: the next pop's fan starts
     // loading while this one is worked on, and this fan's node loads are issued
     // at once.
     if (!heap_.empty()) fans_.prefetch(heap_.top());
+    if constexpr (kLimited) {
+      // A window query: a node outside the window keeps its value, unexpanded (a
+      // later decrease pushes it again, and it is tested again then).
+      if (window_.active && !in_window(j, nodes_[j], 2.0)) continue;
+    }
+    ++popped_;
+    ++nodes_[j].expansions;
     const detail::FanCache::Span fan = fans_.get(j);
     const detail::FanTriangle* const tb = fan.tri_begin;
     const detail::FanTriangle* const te = fan.tri_end;
@@ -391,6 +396,31 @@ void GeodesicPolarSolver::propagate(double eps, int frozen_source) {
       }
     }
   }
+}
+
+// === A window query's tests. The polar point of node n, in the window's frame,
+// against the rectangle grown by `grow` h, h the largest half perimeter of the
+// node's faces: 2 h to expand it at a pop, 1 h to report it.
+//
+// Why: every vertex w of a face f that meets the rectangle lies within f's
+// extent (at most h_f <= h_w) of it, so it is reported. Its value comes from
+// the vertices of its faces nearer the source, which lie within an edge (at
+// most h_w) of the segment from the source to w, inside the rectangle grown by
+// 2 h_w (it is convex and holds the source): those are expanded, and so are the
+// vertices their values come from, further in. A vertex expanded but not
+// reported (in the outer h) may miss an update from beyond, so it is not
+// reported. The faces meeting the rectangle then come whole, with the disk
+// query's values at every corner (tested against the whole-mesh query:
+// tests/native/radius_test.cpp, Window.*).
+bool GeodesicPolarSolver::in_window(int node, const NodeState& n, double grow) {
+  const double r = n.distance;
+  if (r <= window_.inscribed) return true;
+  const double c = std::cos(n.angle), s = std::sin(n.angle);
+  const double u = std::abs(r * (c * window_.cos_rotation + s * window_.sin_rotation)) - window_.half_u;
+  const double v = std::abs(r * (s * window_.cos_rotation - c * window_.sin_rotation)) - window_.half_v;
+  if (u <= 0.0 && v <= 0.0) return true;
+  const double margin = grow * half_perimeter(node, fans_.get(node));
+  return u <= margin && v <= margin;
 }
 
 // With cover_faces: C grows to `radius`, and the nodes popped beyond the old C
@@ -464,7 +494,15 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
   for (const detail::Seed& s : map.seeds) seed(s.node, s.r, s.theta);
   for (const int node : touched_)
     if (node != map.frozen_source) heap_.push_or_decrease(node, nodes_[node].distance);
-  const bool limited = max_distance_ < kInfinity;
+  window_ = Window{};
+  if (options.window) {
+    // Internal orientation: theta runs the other way when mirrored, so does the rotation.
+    const PolarWindow& w = *options.window;
+    const double rotation = map.mirror ? -w.rotation : w.rotation;
+    window_ = Window{true, w.half_u * mesh_.scale(), w.half_v * mesh_.scale(),
+                     std::min(w.half_u, w.half_v) * mesh_.scale(), std::cos(rotation), std::sin(rotation)};
+  }
+  const bool limited = max_distance_ < kInfinity || window_.active;
   radius_ = stop_ = max_distance_;
   deferred_.clear();
   if (limited && cover_faces_) {
@@ -480,8 +518,13 @@ PolarCoordinates GeodesicPolarSolver::compute(const Source& source, const Geodes
   if (limited) {
     // Report T only: r <= R, or r <= C with cover_faces (see propagate).
     reported_.clear();
+    // A window query: only the expanded nodes within h of the window (see
+    // in_window), and a vertex source (never popped).
     for (const int node : touched_)
-      if (nodes_[node].distance <= radius_) reported_.push_back(node);
+      if (nodes_[node].distance <= radius_ &&
+          (!window_.active || node == map.frozen_source ||
+           (nodes_[node].expansions > 0 && in_window(node, nodes_[node], 1.0))))
+        reported_.push_back(node);
   }
 
   // === Sparse result per vertex. A split vertex reports its nearest fan.

@@ -488,6 +488,13 @@ void validate_options(const GeodesicPolarOptions& options) {
     throw InvalidInput("max_distance must be > 0, got " + number_text(options.max_distance));
   if (!(options.snap_tolerance >= 0.0 && options.snap_tolerance < 0.5))
     throw InvalidInput("snap_tolerance must be in [0, 0.5), got " + number_text(options.snap_tolerance));
+  if (options.window) {
+    const PolarWindow& w = *options.window;
+    if (!(w.half_u > 0.0 && w.half_v > 0.0 && std::isfinite(w.half_u) && std::isfinite(w.half_v)))
+      throw InvalidInput("window half extents must be finite and > 0, got " + number_text(w.half_u) + " and " +
+                         number_text(w.half_v));
+    if (!std::isfinite(w.rotation)) throw InvalidInput("window rotation must be finite");
+  }
   if (options.direction) {
     const glm::dvec3& d = *options.direction;
     if (!(std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z)) || (d.x == 0.0 && d.y == 0.0 && d.z == 0.0))

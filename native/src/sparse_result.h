@@ -9,6 +9,26 @@
 
 namespace dgpc::detail {
 
+/// Sorts non-negative ints below `bound` in place: LSD radix sort by 11-bit
+/// digits, O(size) per digit and no comparisons, so that sorting a local
+/// query's few thousand indices does not cost a comparison sort's log factor.
+/// Small inputs go to std::sort.
+inline void sort_indices(std::vector<int>& values, int bound) {
+  if (values.size() < 256) {
+    std::sort(values.begin(), values.end());
+    return;
+  }
+  constexpr int kBits = 11, kBuckets = 1 << kBits;
+  std::vector<int> scratch(values.size());
+  for (int shift = 0; shift < 31 && (bound - 1) >> shift > 0; shift += kBits) {
+    int count[kBuckets + 1] = {};
+    for (const int v : values) ++count[((v >> shift) & (kBuckets - 1)) + 1];
+    for (int b = 0; b < kBuckets; ++b) count[b + 1] += count[b];
+    for (const int v : values) scratch[count[(v >> shift) & (kBuckets - 1)]++] = v;
+    values.swap(scratch);
+  }
+}
+
 /// (vertex, node) for every reached vertex, sorted by vertex; a split vertex
 /// keeps its nearest fan. `distance(node)` gives a reached node's distance.
 /// Dense queries scan the nodes in order instead of sorting, so a whole-mesh
@@ -28,11 +48,14 @@ std::vector<std::pair<int, int>> nearest_node_per_vertex(const Mesh& mesh, const
     for (int v = 0; v < n; ++v)
       if (mark[v]) primary.emplace_back(v, v);
   } else {
+    std::vector<int> vertices;
+    vertices.reserve(touched.size());
     for (const int node : touched) {
-      if (node < n) primary.emplace_back(node, node);
+      if (node < n) vertices.push_back(node);
       else extra.emplace_back(mesh.node_vertex(node), node);
     }
-    std::sort(primary.begin(), primary.end());
+    sort_indices(vertices, n);
+    for (const int v : vertices) primary.emplace_back(v, v);
   }
   if (extra.empty()) return primary;
   // Rare: fans of split vertices. Keep the nearest fan per vertex.

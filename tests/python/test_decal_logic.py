@@ -184,6 +184,8 @@ def test_preview_shows_what_the_stamp_writes():
         source = decal_compute.resolve_source(placer.entry, point=(1.4, 1.6, 0.5))
         stamp = decal_compute.compute_patch(placer.entry, source, shape)
         np.testing.assert_array_equal(preview.patch.faces, stamp.faces)
+        # The preview's query covers the rectangle, not the stamp's circumscribed disk.
+        assert len(preview.patch.polar_vertices) < 0.8 * len(stamp.polar_vertices)
         np.testing.assert_allclose(preview.uv, stamp.uv, atol=1e-6)
         lifted = positions[corners[stamp.corners]]
         np.testing.assert_allclose(np.linalg.norm(preview.positions - lifted, axis=1), 1.2e-3, rtol=1e-3)

@@ -204,6 +204,35 @@ def test_option_errors(tri_grid):
         solver.compute(vertex=40, direction=(0, 0, 1))
 
 
+def test_window_limits_the_query_to_a_rectangle():
+    # On the plane: the rotated rectangle's vertices exactly, and only a border of
+    # h beyond it (the grid reaches 2.5 from the source).
+    positions, offsets, corners = grid(20, 20, 0.25, quads=True)
+    mesh = _dgpc.Mesh(positions, offsets, corners)
+    solver = _dgpc.Solver(mesh)
+    window = (1.2, 0.6, 0.5)
+    source = 10 * 21 + 10
+    result = solver.compute(vertex=source, direction=(1.0, 0.0, 0.0), window=window)
+    d = positions[result.vertices] - positions[source]
+    np.testing.assert_allclose(result.distance, np.hypot(d[:, 0], d[:, 1]), atol=1e-12)
+    u = result.distance * np.cos(result.angle - window[2])
+    v = result.distance * np.sin(result.angle - window[2])
+    h = 0.5 * 4 * np.linalg.norm(positions[1] - positions[0])  # a quad's half perimeter
+    assert np.all(np.abs(u) <= window[0] + h + 1e-12) and np.all(np.abs(v) <= window[1] + h + 1e-12)
+    dd = positions - positions[source]
+    c, s = math.cos(window[2]), math.sin(window[2])
+    inside = np.flatnonzero((np.abs(dd[:, 0] * c + dd[:, 1] * s) <= window[0]) &
+                            (np.abs(-dd[:, 0] * s + dd[:, 1] * c) <= window[1]))
+    assert set(inside) <= set(result.vertices)
+    assert len(result.vertices) < 0.5 * len(positions)
+    with pytest.raises(ValueError, match="window must be"):
+        solver.compute(vertex=source, window=(1.0, 1.0))
+    with pytest.raises(ValueError, match="window half extents must be finite and > 0"):
+        solver.compute(vertex=source, window=(1.0, -1.0, 0.0))
+    with pytest.raises(ValueError, match="window is an option of the DGPC solver only"):
+        _dgpc.ExpMapSolver(mesh).compute(vertex=source, window=(1.0, 1.0, 0.0))
+
+
 def test_decal_errors(tri_grid):
     mesh = _dgpc.Mesh(*tri_grid)
     polar = _dgpc.Solver(mesh).compute(vertex=40)

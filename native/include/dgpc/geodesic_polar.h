@@ -16,6 +16,15 @@ namespace dgpc {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
+/// A rectangle in the polar map's plane, centred on the source: the points
+/// (r cos(theta - rotation), r sin(theta - rotation)) with |x| <= half_u and
+/// |y| <= half_v (theta in the caller's orientation, relative to `direction`).
+struct PolarWindow {
+  double half_u = 1.0;
+  double half_v = 1.0;
+  double rotation = 0.0;
+};
+
 struct GeodesicPolarOptions {
   double max_distance = kInfinity;  // report the vertices with r <= max_distance, each with the value the
                                     // whole-mesh query gives it (README, "Guarantees")
@@ -27,6 +36,11 @@ struct GeodesicPolarOptions {
                                     // half perimeter of the faces met, so that every face reaching
                                     // into the radius is whole, with whole-mesh values at all its
                                     // corners (decals on coarse meshes)
+  std::optional<PolarWindow> window;  // expand only nodes whose polar point lies within the window grown
+                                      // by 2 h (h the largest half perimeter of the node's faces), and
+                                      // report those within h of it: every face meeting the window whole,
+                                      // with the disk query's values; a decal's rectangle then costs its
+                                      // area, not its circumscribed disk's (README, "Guarantees")
 };
 
 /// Tangent basis at the source. theta = 0 along e1, theta = pi/2 along e2;
@@ -110,6 +124,12 @@ class GeodesicPolarSolver {
   bool cover_faces_ = false;
   double radius_ = kInfinity;   // a limited query's guaranteed radius: max_distance, more with cover_faces
   double stop_ = kInfinity;     // a limited query pops while the least key is <= this
+  struct Window {               // options.window in internal orientation
+    bool active = false;
+    double half_u = 0.0, half_v = 0.0, inscribed = 0.0, cos_rotation = 1.0, sin_rotation = 0.0;
+  };
+  Window window_;
+  bool in_window(int node, const NodeState& n, double grow);
   std::vector<int> reported_;   // a limited query's nodes within radius_
   struct Deferred {             // cover_faces: a pop beyond radius_, which may grow past it
     double distance, partners_max, half_perimeter;
