@@ -34,9 +34,18 @@ from bench_addon import wave_grid  # noqa: E402
 from dgpc_decal import decal_compute, stack  # noqa: E402
 
 
+def empty_scene():
+    """Every object and mesh removed. Not wm.read_factory_settings: after it, Blender 3.4
+    with a window (Xvfb) segfaults on quit, even with no add-on and nothing else run
+    (`read_factory_settings(use_empty=True); quit_blender()` is enough)."""
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+    for mesh in list(bpy.data.meshes):
+        bpy.data.meshes.remove(mesh)
+
+
 def bench(n, moves=40):
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    addon_utils.enable("dgpc_decal", default_set=False)
+    empty_scene()
     obj = wave_grid(n)
     diag = float(np.linalg.norm(np.array(obj.dimensions)))
     size = 0.1 * diag
@@ -89,6 +98,7 @@ def bench(n, moves=40):
 
 
 def main(argv):
+    addon_utils.enable("dgpc_decal", default_set=False)
     for n in [int(a) for a in argv] or [316, 1000]:
         bench(n)
 
@@ -96,4 +106,5 @@ def main(argv):
 if __name__ == "__main__":
     main(_addon_path.script_args(sys.argv) if "--" in sys.argv else sys.argv[1:])
     if not bpy.app.background:
+        empty_scene()  # quit saves the session to quit.blend: not a 1M-vertex grid
         bpy.ops.wm.quit_blender()

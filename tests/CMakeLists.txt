@@ -112,6 +112,12 @@ if(DGPC_BUILD_PYTHON)
     set_tests_properties(blender_gui_3x PROPERTIES
       ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon;DGPC_ADDON_ZIP=${CMAKE_BINARY_DIR}/dgpc_decal.zip;BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/gui_user/scripts;BLENDER_USER_CONFIG=${CMAKE_BINARY_DIR}/gui_user/config;LIBGL_ALWAYS_SOFTWARE=1"
       TIMEOUT 600)
+    # The live-placement benchmark with its GPU batch, on a small grid: it must quit
+    # cleanly (exit 0; it segfaulted on quit after wm.read_factory_settings).
+    add_test(NAME blender_bench_place_gui_3x COMMAND ${DGPC_XVFB_RUN} -a -s "-screen 0 1280x800x24" ${DGPC_BLENDER}
+      --factory-startup --python-exit-code 1 --python ${PROJECT_SOURCE_DIR}/blender_scripts/bench_place.py -- 40)
+    set_tests_properties(blender_bench_place_gui_3x PROPERTIES
+      ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon;LIBGL_ALWAYS_SOFTWARE=1" TIMEOUT 300)
   else()
     add_test(NAME blender_gui_3x COMMAND sh -c "echo 'blender_gui_3x: skipped: no xvfb-run (scripts/setup.sh installs xvfb)'; exit 77")
     set_tests_properties(blender_gui_3x PROPERTIES SKIP_RETURN_CODE 77)

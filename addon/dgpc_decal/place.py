@@ -17,6 +17,18 @@ from . import decal_compute, decal_logic, stack
 
 HELP = "Place Decal: move over a mesh · Wheel: size · Ctrl+Wheel: rotate · Shift: fine · LMB: place · RMB/Esc: cancel"
 ACTIVE = None  # the running session (tests and the benchmark read it)
+# What the tool last gave the 3D View's header and the status bar (None: cleared).
+# Blender cannot read either back, so show_keys keeps it here for the GUI test.
+SHOWN = {"header": None, "status": None}
+
+
+def show_keys(context, text):
+    """Sets (text) or clears (None) the header of the tool's area and the status bar."""
+    context.area.header_text_set(text)
+    SHOWN["header"] = text
+    if context.workspace is not None:
+        context.workspace.status_text_set(text)
+        SHOWN["status"] = text
 
 
 class Session:
@@ -150,10 +162,7 @@ class _PlaceBase:
 
     def _status(self, context, extra=""):
         s = self.session
-        text = f"{HELP}   |   size {s.size:.3g}, rotation {math.degrees(s.rotation):.0f}°{extra}"
-        context.area.header_text_set(text)
-        if context.workspace is not None:
-            context.workspace.status_text_set(text)
+        show_keys(context, f"{HELP}   |   size {s.size:.3g}, rotation {math.degrees(s.rotation):.0f}°{extra}")
 
     def _view_up(self, context):
         rv3d = context.region_data
@@ -171,9 +180,7 @@ class _PlaceBase:
         global ACTIVE
         if self.session.drawer is not None:
             self.session.drawer.remove()
-        context.area.header_text_set(None)
-        if context.workspace is not None:
-            context.workspace.status_text_set(None)
+        show_keys(context, None)
         context.area.tag_redraw()
         ACTIVE = None
 

@@ -7,8 +7,9 @@ driven by simulated events as Blender's own UI tests do:
 DGPC_ADDON_PATH names the built add-on folder. Asserts: the preview follows the mouse,
 the wheel scales and Ctrl+wheel rotates, a click on empty space does nothing and keeps
 the tool running, a click commits exactly one undo step (one undo gives back the mesh
-byte for byte, one redo the decal), Esc leaves the mesh byte for byte unchanged, and the
-decal list is right. With SCREENSHOT_DIR it saves the panel, a live preview and a
+byte for byte, one redo the decal), Esc leaves the mesh byte for byte unchanged, the
+decal list is right, and while the tool runs the header and the status bar name its keys
+(cleared when it ends, by a click or Esc). With SCREENSHOT_DIR it saves the panel, a live preview and a
 stack of three decals in Material Preview. Exits 0 when every check passed, else 1.
 """
 
@@ -98,6 +99,26 @@ def pattern(name, colour, size=64):
     return image
 
 
+# The keys a modal tool names, as Blender's own do (issue 10): in the header and the status bar.
+KEYS = ("Wheel: size", "Ctrl+Wheel: rotate", "Shift: fine", "LMB: place", "RMB/Esc: cancel")
+
+
+def check_keys_shown(when):
+    from dgpc_decal import place
+
+    for where in ("header", "status"):
+        text = place.SHOWN[where] or ""
+        missing = [k for k in KEYS if k not in text]
+        check(f"the {where} names the keys {when}", not missing, f"missing {missing} in {text!r}")
+
+
+def check_keys_cleared(when):
+    from dgpc_decal import place
+
+    for where in ("header", "status"):
+        check(f"the {where} is cleared {when}", place.SHOWN[where] is None, repr(place.SHOWN[where]))
+
+
 def run():
     from dgpc_decal import place
 
@@ -138,6 +159,7 @@ def run():
         result = bpy.ops.dgpc.place_decal("INVOKE_DEFAULT")
     check("place_decal starts modal", result == {"RUNNING_MODAL"}, str(result))
     yield 0.2
+    check_keys_shown("while placing")
     targets = [(-0.5, 0.3, 0.0), (0.6, -0.4, 0.0)]
     for point in targets:
         send("MOUSEMOVE", "NOTHING", *pixel_of(point))
@@ -158,6 +180,8 @@ def run():
     send("WHEELUPMOUSE", "PRESS")
     yield 0.2
     check("wheel scales", abs(place.ACTIVE.size - 1.1 * size0) < 1e-9, f"{size0} -> {place.ACTIVE.size}")
+    check("the header shows the new size", f"size {place.ACTIVE.size:.3g}" in (place.SHOWN["header"] or ""),
+          str(place.SHOWN["header"]))
     send("WHEELUPMOUSE", "PRESS", ctrl=True)
     yield 0.2
     check("ctrl+wheel rotates", abs(place.ACTIVE.rotation - math.radians(15)) < 1e-9, f"{place.ACTIVE.rotation}")
@@ -186,6 +210,7 @@ def run():
     yield 0.5
     plane = bpy.data.objects["Plane"]
     check("click commits", place.ACTIVE is None and len(plane.dgpc.decals) == 1, f"{len(plane.dgpc.decals)} decals")
+    check_keys_cleared("after the click")
     if len(plane.dgpc.decals) == 1:
         d = plane.dgpc.decals[0]
         check("committed where the preview was", np.allclose(d.anchor_point[:2], targets[1][:2], atol=0.06)
@@ -218,6 +243,7 @@ def run():
     yield 0.3
     plane = bpy.data.objects["Plane"]
     check("esc ends the tool", place.ACTIVE is None)
+    check_keys_cleared("after esc")
     check("esc leaves the mesh byte for byte", mesh_bytes(plane.data) == before and len(plane.dgpc.decals) == 1)
 
     # === Two more decals, then the list; edit one live
@@ -237,6 +263,7 @@ def run():
     with override():
         result = bpy.ops.dgpc.edit_decal("INVOKE_DEFAULT", index=1)
     yield 0.2
+    check_keys_shown("while editing")
     send("MOUSEMOVE", "NOTHING", *pixel_of((0.9, 0.9, 0.0)))
     yield 0.3
     send("LEFTMOUSE", "PRESS")
