@@ -4,6 +4,7 @@
 // moves along the same path after 2 warm-up moves).
 //
 //   dgpc_bench_place [N ...]          (default 316 1000)
+//   DGPC_BENCH_ONLY=window dgpc_bench_place 1000    (one query kind alone)
 //
 // Prints CSV: n_vertices,part,median_ms,min_ms,max_ms,reached,popped.
 // Without Python, Blender or a GPU, so that the solver can be profiled alone
@@ -67,6 +68,10 @@ void bench(int n, int moves) {
   // DGPC_BENCH_ROUNDS=R walks the path R times (for profilers: the queries then outweigh the set-up).
   const char* rounds_env = std::getenv("DGPC_BENCH_ROUNDS");
   const int rounds = rounds_env ? std::max(1, std::atoi(rounds_env)) : 1;
+  // DGPC_BENCH_ONLY=disk or window: that query alone (its solver then builds the fan
+  // records of the nodes it meets first, as in the add-on), no comparison.
+  const char* only_env = std::getenv("DGPC_BENCH_ONLY");
+  const int only = !only_env ? -1 : std::string(only_env) == "window" ? 1 : 0;
   for (int step = 0; step < rounds * (moves + 2); ++step) {
     const int k = step % (moves + 2);
     const double x = 0.35 + 0.3 * k / moves, y = 0.45 + 0.1 * std::sin(k / 5.0);
@@ -82,7 +87,8 @@ void bench(int n, int moves) {
     // the window query (the preview's), each with its preview pass.
     std::vector<int> faces[2];
     for (int pass = 0; pass < 2; ++pass) {
-      const bool windowed = (pass + step) % 2 == 1;
+      const bool windowed = only >= 0 ? only == 1 : (pass + step) % 2 == 1;
+      if (only >= 0 && pass == 1) break;
       const auto t0 = std::chrono::steady_clock::now();
       dgpc::GeodesicPolarOptions probe;
       probe.max_distance = 1e-300;
@@ -106,7 +112,7 @@ void bench(int n, int moves) {
       part.reached = static_cast<long>(polar.vertices.size());
       part.popped = polar.stats.popped;
     }
-    if (faces[0] != faces[1]) {
+    if (only < 0 && faces[0] != faces[1]) {
       std::fprintf(stderr, "move %d: the window query's preview differs from the disk query's\n", k);
       std::exit(1);
     }
@@ -114,6 +120,7 @@ void bench(int n, int moves) {
   const int nv = mesh.n_vertices();
   for (int windowed = 0; windowed < 2; ++windowed) {
     Part& part = parts[windowed];
+    if (part.dgpc.ms.empty()) continue;
     const std::string name = windowed ? "_window" : "_disk";
     part.dgpc.print(nv, ("dgpc" + name).c_str(), part.reached, part.popped);
     part.preview.print(nv, ("preview" + name).c_str(), part.reached, part.popped);

@@ -157,11 +157,13 @@ def fan_triangles(face_sizes: np.ndarray) -> np.ndarray:
 
 @dataclass
 class Preview:
-    """What the GPU draws: triangles of the covered faces, lifted a little along the
-    base normal's side of each face, with the decal's UVs (world space)."""
-    positions: np.ndarray       # (v, 3) float32
+    """What the GPU draws: triangles of the covered faces over their vertices (each
+    once), lifted a little along the vertex normals on the base normal's side, with
+    the decal's UVs (world space)."""
+    positions: np.ndarray       # (v, 3) float32, one per entry of `vertices`
     uv: np.ndarray              # (v, 2) float32
-    indices: np.ndarray         # (t, 3) int32
+    indices: np.ndarray         # (t, 3) int32 into `vertices`
+    vertices: np.ndarray        # (v,) the mesh vertices drawn
     centre: np.ndarray          # (3,) the base point
     patch: Patch
 
@@ -184,7 +186,8 @@ class Placer:
 
     def update(self, point, shape: DecalShape, timings: dict | None = None) -> Preview:
         """The preview at the surface point nearest `point`: the faces and UVs the stamp
-        would write there (no sigma), as lifted triangles, in one native pass."""
+        would write there (no sigma), as lifted triangles over shared vertices, in one
+        native pass."""
         dgpc = native.load()
         clock = time.perf_counter
         t0 = clock()
@@ -198,11 +201,12 @@ class Placer:
         t3 = clock()
         faces = out["faces"]
         offsets = self.arrays.face_offsets
+        # The patch's uv is per drawn vertex here (Preview.vertices), not per corner.
         patch = Patch(faces=faces, face_sizes=offsets[faces + 1] - offsets[faces], corners=np.zeros(0, np.int32),
                       uv=out["uv"], sigma=None, folded=np.zeros(len(faces), dtype=bool), source=polar.source,
                       normal=normal, polar_vertices=polar.vertices, polar_distance=polar.distance,
                       polar_angle=polar.angle)
-        preview = Preview(positions=out["positions"], uv=out["uv"], indices=out["triangles"],
+        preview = Preview(positions=out["positions"], uv=out["uv"], indices=out["triangles"], vertices=out["vertices"],
                           centre=np.asarray(source.get("point", point), dtype=float), patch=patch)
         t4 = clock()
         if timings is not None:

@@ -451,16 +451,17 @@ Returns dict: faces (m,), corners (c,), uv (c,2), sigma (m,) = log(area 3D / are
         }
         if (!p.triangles.empty())
           std::memcpy(triangles.mutable_data(), p.triangles.data(), p.triangles.size() * sizeof(int));
-        return py::dict("faces"_a = array_of(p.faces), "uv"_a = uv, "positions"_a = positions,
-                        "triangles"_a = triangles);
+        return py::dict("faces"_a = array_of(p.faces), "vertices"_a = array_of(p.vertices), "uv"_a = uv,
+                        "positions"_a = positions, "triangles"_a = triangles);
       },
       "mesh"_a, "polar"_a, "size"_a, "rotation"_a = 0.0, "aspect"_a = 1.0, "mirror"_a = false, "margin"_a = 0.05,
       "lift"_a = 0.0,
       R"(What a live preview draws, in one pass: the faces decal_uv covers whose UVs meet the decal's
 rectangle (long side size, width / height aspect; folded faces only within margin of it), their
-corners' uv (c,2) float32 with the rectangle at [0, 1]^2 (u flipped if mirror), positions (c,3)
-float32 lifted by lift along each face's normal (on the source normal's side), and triangles
-(t,3) int32 into those corners (a fan per face). Returns dict faces, uv, positions, triangles.)");
+vertices (v,) each once, the vertices' uv (v,2) float32 with the rectangle at [0, 1]^2 (u flipped
+if mirror), positions (v,3) float32 lifted by lift along each vertex's normal (the mean of its
+drawn faces'; on the source normal's side), and triangles (t,3) int32 into those vertices (a fan
+per face). Returns dict faces, vertices, uv, positions, triangles.)");
 
   def_relax(m, mesh_class);
 }

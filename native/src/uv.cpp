@@ -81,7 +81,8 @@ class Reach {
   Reach(const Reach&) = delete;
   Reach& operator=(const Reach&) = delete;
 
-  /// The square uv of a reached vertex.
+  /// The entry of a reached vertex in polar.vertices, and its square uv.
+  int slot(int vertex) const { return slots_[vertex]; }
   const glm::dvec2& uv(int vertex) const { return vertex_uv[slots_[vertex]]; }
 
   std::vector<glm::dvec2> vertex_uv;  // per entry of polar.vertices
@@ -182,68 +183,73 @@ DecalPreview decal_preview(const Mesh& mesh, const PolarCoordinates& polar, cons
   const double su = options.aspect >= 1.0 ? 1.0 : 1.0 / options.aspect;
   const double sv = options.aspect >= 1.0 ? options.aspect : 1.0;
   const double near = 0.5 * (1.0 + options.margin);
+  auto rect_uv = [&](int slot) {
+    const glm::dvec2& q = square.vertex_uv[slot];
+    glm::dvec2 uv{0.5 + (q.x - 0.5) * su, 0.5 + (q.y - 0.5) * sv};
+    if (options.mirror) uv.x = 1.0 - uv.x;
+    return uv;
+  };
   DecalPreview out;
-  size_t corners = 0, triangles = 0;
-  for (const int f : square.faces) {
-    corners += static_cast<size_t>(mesh.face_size(f));
-    triangles += static_cast<size_t>(mesh.face_size(f) - 2);
-  }
+  size_t triangles = 0;
+  for (const int f : square.faces) triangles += static_cast<size_t>(mesh.face_size(f) - 2);
   out.faces.reserve(square.faces.size());
-  out.uv.reserve(corners);
-  out.positions.reserve(corners);
+  out.vertices.reserve(polar.vertices.size());
+  out.uv.reserve(polar.vertices.size());
   out.triangles.reserve(3 * triangles);
-  std::vector<glm::dvec3> normals;  // per kept face, oriented as the mesh's pieces are
-  normals.reserve(square.faces.size());
+  std::vector<int> index(polar.vertices.size(), -1);  // per reach slot: its entry in out.vertices
+  std::vector<glm::dvec3> normals;                    // per entry: the sum of its drawn faces' unit normals
+  normals.reserve(polar.vertices.size());
   glm::dvec3 total(0.0);
-  constexpr int kSmall = 8;  // corners held on the stack; larger faces read the reach twice
-  glm::dvec2 rect[kSmall];
+  std::vector<int> slots, corner;  // the face's corners: reach slots, then entries in out.vertices
   for (const int f : square.faces) {
     const int n = mesh.face_size(f), begin = mesh.face_begin(f);
-    auto square_uv = [&](int t) -> const glm::dvec2& { return square.uv(mesh.corner_vertex(begin + t)); };
+    slots.resize(n);
+    for (int t = 0; t < n; ++t) slots[t] = square.slot(mesh.corner_vertex(begin + t));
     // Folded as face_distortion has it: the UV polygon's signed area against theta's orientation.
     double area = 0.0;
     for (int t = 0; t < n; ++t) {
-      const glm::dvec2& a = square_uv(t);
-      const glm::dvec2& b = square_uv(t + 1 < n ? t + 1 : 0);
+      const glm::dvec2& a = square.vertex_uv[slots[t]];
+      const glm::dvec2& b = square.vertex_uv[slots[t + 1 < n ? t + 1 : 0]];
       area += a.x * b.y - a.y * b.x;
     }
     const double orient = (mesh.is_flipped(f) ? -1.0 : 1.0) * (polar.mirrored ? -1.0 : 1.0);
     const bool folded = !(area * orient > 0.0);
-    auto rect_uv = [&](int t) {
-      const glm::dvec2& q = square_uv(t);
-      glm::dvec2 uv{0.5 + (q.x - 0.5) * su, 0.5 + (q.y - 0.5) * sv};
-      if (options.mirror) uv.x = 1.0 - uv.x;
-      return uv;
-    };
     double lo_u = 1e300, lo_v = 1e300, hi_u = -1e300, hi_v = -1e300, reach = 1e300;
     for (int t = 0; t < n; ++t) {
-      const glm::dvec2 uv = rect_uv(t);
-      if (t < kSmall) rect[t] = uv;
+      const glm::dvec2 uv = rect_uv(slots[t]);
       lo_u = std::min(lo_u, uv.x), hi_u = std::max(hi_u, uv.x);
       lo_v = std::min(lo_v, uv.y), hi_v = std::max(hi_v, uv.y);
       reach = std::min(reach, std::max(std::abs(uv.x - 0.5), std::abs(uv.y - 0.5)));
     }
     const bool meets = lo_u <= 1.0 && lo_v <= 1.0 && hi_u >= 0.0 && hi_v >= 0.0;
     if (!meets || (folded && reach > near)) continue;
-    const int first = static_cast<int>(out.uv.size());
-    for (int t = 0; t < n; ++t) {
-      const glm::dvec2 uv = t < kSmall ? rect[t] : rect_uv(t);
-      out.uv.emplace_back(static_cast<float>(uv.x), static_cast<float>(uv.y));
-    }
-    for (int t = 1; t + 1 < n; ++t) out.triangles.insert(out.triangles.end(), {first, first + t, first + t + 1});
     glm::dvec3 normal = mesh.face_normal(f);
     const double len = glm::length(normal);
     normal = len > 0.0 ? normal * ((mesh.is_flipped(f) ? -1.0 : 1.0) / len) : glm::dvec3(0.0);
     total += normal;
-    normals.push_back(normal);
+    corner.clear();
+    for (int t = 0; t < n; ++t) {
+      int& at = index[slots[t]];
+      if (at < 0) {
+        at = static_cast<int>(out.vertices.size());
+        out.vertices.push_back(mesh.corner_vertex(begin + t));
+        const glm::dvec2 uv = rect_uv(slots[t]);
+        out.uv.emplace_back(static_cast<float>(uv.x), static_cast<float>(uv.y));
+        normals.emplace_back(0.0);
+      }
+      normals[at] += normal;
+      corner.push_back(at);
+    }
+    for (int t = 1; t + 1 < n; ++t) out.triangles.insert(out.triangles.end(), {corner[0], corner[t], corner[t + 1]});
     out.faces.push_back(f);
   }
   // One side for the whole decal: the side of the normal at the source.
   const double side = glm::dot(total, polar.frame.normal) < 0.0 ? -options.lift : options.lift;
-  for (size_t j = 0; j < out.faces.size(); ++j) {
-    const int f = out.faces[j];
-    for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c)
-      out.positions.emplace_back(glm::vec3(mesh.position(mesh.corner_vertex(c)) + side * normals[j]));
+  out.positions.reserve(out.vertices.size());
+  for (size_t k = 0; k < out.vertices.size(); ++k) {
+    const double len = glm::length(normals[k]);
+    const glm::dvec3 normal = len > 0.0 ? normals[k] / len : glm::dvec3(0.0);
+    out.positions.emplace_back(glm::vec3(mesh.position(out.vertices[k]) + side * normal));
   }
   return out;
 }

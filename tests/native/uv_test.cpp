@@ -282,7 +282,7 @@ TEST(SurfaceLocator, AgreesWithTheLinearPass) {
 }
 
 // The preview on a plane: a 2 x 1 rectangle around p, exact UVs, only the faces
-// meeting it, corners lifted along +z, a fan of triangles per face.
+// meeting it, each vertex once, lifted along +z, a fan of triangles per face.
 TEST(DecalPreview, PlanarRectangleLiftAndTriangles) {
   const Mesh mesh = make_mesh(mixed_polygon_mesh(3));
   const glm::dvec3 p(2.3, 4.6, 0.0);
@@ -300,26 +300,52 @@ TEST(DecalPreview, PlanarRectangleLiftAndTriangles) {
     preview.lift = 0.01;
     const DecalPreview out = decal_preview(mesh, polar, preview);
     ASSERT_FALSE(out.faces.empty());
-    ASSERT_EQ(out.uv.size(), out.positions.size());
-    size_t corners = 0, triangles = 0;
-    for (const int f : out.faces) corners += mesh.face_size(f), triangles += mesh.face_size(f) - 2;
-    EXPECT_EQ(out.uv.size(), corners);
+    ASSERT_EQ(out.uv.size(), out.vertices.size());
+    ASSERT_EQ(out.positions.size(), out.vertices.size());
+    // Each vertex once, and exactly the vertices of the drawn faces.
+    std::vector<int> where(mesh.n_vertices(), -1);
+    for (size_t k = 0; k < out.vertices.size(); ++k) {
+      EXPECT_EQ(where[out.vertices[k]], -1) << "vertex " << out.vertices[k] << " twice";
+      where[out.vertices[k]] = static_cast<int>(k);
+    }
+    size_t triangles = 0;
+    std::vector<char> used(out.vertices.size(), 0);
+    for (const int f : out.faces) {
+      triangles += mesh.face_size(f) - 2;
+      for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c) {
+        ASSERT_GE(where[mesh.corner_vertex(c)], 0) << "face " << f << " has a corner not drawn";
+        used[where[mesh.corner_vertex(c)]] = 1;
+      }
+    }
+    EXPECT_EQ(std::count(used.begin(), used.end(), 1), static_cast<long>(out.vertices.size()));
     EXPECT_EQ(out.triangles.size(), 3 * triangles);
-    size_t k = 0;
+    // The fans over each face's corners, in face order.
+    size_t t = 0;
+    for (const int f : out.faces)
+      for (int q = 1; q + 1 < mesh.face_size(f); ++q, t += 3) {
+        const int b = mesh.face_begin(f);
+        EXPECT_EQ(out.triangles[t], where[mesh.corner_vertex(b)]);
+        EXPECT_EQ(out.triangles[t + 1], where[mesh.corner_vertex(b + q)]);
+        EXPECT_EQ(out.triangles[t + 2], where[mesh.corner_vertex(b + q + 1)]);
+      }
+    for (size_t k = 0; k < out.vertices.size(); ++k) {
+      const glm::dvec3 x = mesh.position(out.vertices[k]);
+      const double u = 0.5 + (x.x - p.x) / 2.0, v = 0.5 + (x.y - p.y) / 1.0;
+      EXPECT_NEAR(out.uv[k].x, mirror ? 1.0 - u : u, 1e-5);
+      EXPECT_NEAR(out.uv[k].y, v, 1e-5);
+      EXPECT_NEAR(out.positions[k].x, x.x, 1e-5);
+      EXPECT_NEAR(out.positions[k].z, 0.01, 1e-6);  // lifted to the source normal's side
+    }
     for (const int f : out.faces) {
       double lo_u = 1e9, hi_u = -1e9, lo_v = 1e9, hi_v = -1e9;
-      for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c, ++k) {
+      for (int c = mesh.face_begin(f); c < mesh.face_end(f); ++c) {
         const glm::dvec3 x = mesh.position(mesh.corner_vertex(c));
         const double u = 0.5 + (x.x - p.x) / 2.0, v = 0.5 + (x.y - p.y) / 1.0;
-        EXPECT_NEAR(out.uv[k].x, mirror ? 1.0 - u : u, 1e-5);
-        EXPECT_NEAR(out.uv[k].y, v, 1e-5);
-        EXPECT_NEAR(out.positions[k].x, x.x, 1e-5);
-        EXPECT_NEAR(out.positions[k].z, 0.01, 1e-6);  // lifted to the source normal's side
         lo_u = std::min(lo_u, u), hi_u = std::max(hi_u, u), lo_v = std::min(lo_v, v), hi_v = std::max(hi_v, v);
       }
       EXPECT_TRUE(lo_u <= 1.0 && hi_u >= 0.0 && lo_v <= 1.0 && hi_v >= 0.0) << "face " << f << " misses the image";
     }
-    for (const int t : out.triangles) EXPECT_LT(t, static_cast<int>(out.uv.size()));
+    for (const int q : out.triangles) EXPECT_LT(q, static_cast<int>(out.vertices.size()));
     // Every covered face that meets the rectangle is there.
     const DecalUV all = decal_uv(mesh, polar, DecalOptions{2.0, 0.0});
     size_t meeting = 0;

@@ -186,6 +186,13 @@ def test_preview_shows_what_the_stamp_writes():
         np.testing.assert_array_equal(preview.patch.faces, stamp.faces)
         # The preview's query covers the rectangle, not the stamp's circumscribed disk.
         assert len(preview.patch.polar_vertices) < 0.8 * len(stamp.polar_vertices)
-        np.testing.assert_allclose(preview.uv, stamp.uv, atol=1e-6)
-        lifted = positions[corners[stamp.corners]]
+        # Each drawn vertex once, with the stamp's UV at every corner it has.
+        assert len(set(preview.vertices.tolist())) == len(preview.vertices)
+        where = {v: k for k, v in enumerate(preview.vertices.tolist())}
+        at = np.array([where[v] for v in corners[stamp.corners]])
+        np.testing.assert_allclose(preview.uv[at], stamp.uv, atol=1e-6)
+        lifted = positions[preview.vertices]
         np.testing.assert_allclose(np.linalg.norm(preview.positions - lifted, axis=1), 1.2e-3, rtol=1e-3)
+        # The triangles cover the stamp's faces: as many as their fans, over their vertices.
+        assert len(preview.indices) == int(np.sum(stamp.face_sizes - 2))
+        assert set(preview.vertices[preview.indices.ravel()].tolist()) == set(corners[stamp.corners].tolist())

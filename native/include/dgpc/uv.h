@@ -56,19 +56,22 @@ struct PreviewOptions {
   double lift = 0.0;       // world offset of the drawn corners along their face's normal
 };
 
-/// What a live preview draws, in one pass over the decal's faces.
+/// What a live preview draws, in one pass over the decal's faces: each vertex
+/// once, shared by its faces' triangles (a quarter of the corners on quad meshes).
 struct DecalPreview {
   std::vector<int> faces;             // covered faces meeting the rectangle, sorted
-  std::vector<glm::vec2> uv;          // per corner of those faces; the rectangle is [0, 1]^2
-  std::vector<glm::vec3> positions;   // per corner: its vertex, lifted along the face's normal
-  std::vector<int> triangles;         // 3 per triangle, indices into uv/positions (a fan per face)
+  std::vector<int> vertices;          // the vertices of those faces, each once (in first use)
+  std::vector<glm::vec2> uv;          // per entry of `vertices`; the rectangle is [0, 1]^2
+  std::vector<glm::vec3> positions;   // per entry of `vertices`: lifted along its normal
+  std::vector<int> triangles;         // 3 per triangle, indices into `vertices` (a fan per face)
 };
 
 /// The decal's rectangle (long side `size`, width / height `aspect`) on the faces
 /// that `decal_uv` covers and whose UV box meets [0, 1]^2; a folded face only
 /// within `margin` of it (beyond a cut locus it could wrap around the image).
-/// Corners are lifted by `lift` along their face's normal, on the side of the
-/// normal at the source. The same faces and UVs as the add-on's stamp, without σ.
+/// Vertices are lifted by `lift` along their normal (the mean of their drawn
+/// faces' unit normals), on the side of the normal at the source. The same faces
+/// and UVs as the add-on's stamp, without σ.
 /// \throws InvalidInput as decal_uv, or if aspect <= 0 or lift is not finite.
 DecalPreview decal_preview(const Mesh& mesh, const PolarCoordinates& polar, const PreviewOptions& options);
 
