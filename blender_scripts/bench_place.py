@@ -9,10 +9,12 @@ For each N (default 316 and 1000: 100k and 1M vertices) it builds an N x N quad 
 with a gentle wave and moves a decal of 0.1 x the bounding-box diagonal along a path
 of 40 mouse positions over the middle of the mesh. Each move is timed by part:
 ray (Scene.ray_cast from above on the evaluated mesh), locate (nearest point on the
-cage, SurfaceLocator), dgpc (the solver), uv (decal_uv, aspect, covered faces),
-triangles (preview triangles and their lift), batch (GPU batch: only with a GPU,
-i.e. when Blender runs with a window, e.g. under Xvfb). Prints `name,value` lines
-with medians over the moves (after two warm-up moves).
+cage, SurfaceLocator), dgpc (the solver's window query over the decal's rectangle),
+uv (_dgpc.decal_preview: the faces meeting the rectangle, their vertices' UVs and
+lifted positions, triangles), triangles (the Python wrapping of that), batch (GPU
+batch: only with a GPU, i.e. when Blender runs with a window, e.g. under Xvfb).
+Prints `name,value` lines with medians (min-max) over the moves (after two warm-up
+moves). With a window it quits Blender at the end (exit code 0).
 """
 
 import os

@@ -239,9 +239,10 @@ TEST(Window, EveryFixtureEqualsTheWholeMeshOnTheFacesItMeets) {
 
 // Real meshes with curvature and cut loci: fixed-seed sources, decal-like windows.
 // Not bunny00: on its ill-shaped triangles theta drifts along chains of parents
-// by more than a few h, and a few vertices in 10 % of such windows come out up to
-// 1e-5 (r, relative) and 0.02 (theta) off the disk query's values, also with
-// 8 h (README, "Guarantees").
+// by more than the 2 h border. With it here, 8 of its 80 windows fail at a few
+// vertices each (r up to 3e-3 relative, theta up to 0.18 off the disk query's
+// values in the first five reported per window); an 8 h border still leaves one
+// (README, "Guarantees").
 TEST(Window, RealMeshesEqualTheWholeMeshOnTheFacesItMeets) {
   for (const char* name : {"eight.off", "elephant.off", "fandisk.off"}) {
     const std::string path = std::string(DGPC_MESH_DIR) + "/" + name;
