@@ -77,9 +77,13 @@ def resolve_source(entry, point=None, vertex=None, face=None) -> dict:
     return {"face": hit["face"], "point": hit["point"]}
 
 
-def decal_polar(entry, source: dict, shape: DecalShape):
+def decal_polar(entry, source: dict, shape: DecalShape, window: bool = False):
     """Geodesic polar coordinates over the decal's reach, theta = 0 along its right;
-    and the surface normal at the source."""
+    and the surface normal at the source.
+
+    window=True (the live preview) limits the query to the decal's rectangle (with
+    the margin) instead of its circumscribed disk: the faces meeting it come whole
+    with the disk query's values (README, "Guarantees"), for about 60 % of the work."""
     dgpc = native.load()
     decal_logic.decal_extent(shape.size, shape.aspect)  # refuses a bad size or aspect
     solver = entry.solver
@@ -90,7 +94,15 @@ def decal_polar(entry, source: dict, shape: DecalShape):
         up = core.default_up(normal)  # the view looks straight along the normal
     right = dgpc.decal_right(up, normal)
     radius = decal_logic.reach_radius(shape.size, shape.aspect, shape.margin)
-    polar = solver.compute(**source, direction=right, max_distance=radius, eps=shape.eps, cover_faces=True)
+    limit = None
+    if window:
+        width, height = decal_logic.decal_extent(shape.size, shape.aspect)
+        # decal_preview's rectangle: rotation as it is given there, grown by the margin
+        # within which it keeps folded faces.
+        limit = (0.5 * width * (1.0 + shape.margin), 0.5 * height * (1.0 + shape.margin),
+                 -shape.rotation if shape.mirror else shape.rotation)
+    polar = solver.compute(**source, direction=right, max_distance=radius, eps=shape.eps, cover_faces=True,
+                           window=limit)
     return polar, np.asarray(normal, dtype=float)
 
 
@@ -145,11 +157,13 @@ def fan_triangles(face_sizes: np.ndarray) -> np.ndarray:
 
 @dataclass
 class Preview:
-    """What the GPU draws: triangles of the covered faces, lifted a little along the
-    base normal's side of each face, with the decal's UVs (world space)."""
-    positions: np.ndarray       # (v, 3) float32
+    """What the GPU draws: triangles of the covered faces over their vertices (each
+    once), lifted a little along the vertex normals on the base normal's side, with
+    the decal's UVs (world space)."""
+    positions: np.ndarray       # (v, 3) float32, one per entry of `vertices`
     uv: np.ndarray              # (v, 2) float32
-    indices: np.ndarray         # (t, 3) int32
+    indices: np.ndarray         # (t, 3) int32 into `vertices`
+    vertices: np.ndarray        # (v,) the mesh vertices drawn
     centre: np.ndarray          # (3,) the base point
     patch: Patch
 
@@ -172,13 +186,14 @@ class Placer:
 
     def update(self, point, shape: DecalShape, timings: dict | None = None) -> Preview:
         """The preview at the surface point nearest `point`: the faces and UVs the stamp
-        would write there (no sigma), as lifted triangles, in one native pass."""
+        would write there (no sigma), as lifted triangles over shared vertices, in one
+        native pass."""
         dgpc = native.load()
         clock = time.perf_counter
         t0 = clock()
         source = resolve_source(self.entry, point=point)
         t1 = clock()
-        polar, normal = decal_polar(self.entry, source, shape)
+        polar, normal = decal_polar(self.entry, source, shape, window=True)
         t2 = clock()
         out = dgpc.decal_preview(self.entry.mesh, polar, shape.size,
                                  -shape.rotation if shape.mirror else shape.rotation, shape.aspect, shape.mirror,
@@ -186,11 +201,12 @@ class Placer:
         t3 = clock()
         faces = out["faces"]
         offsets = self.arrays.face_offsets
+        # The patch's uv is per drawn vertex here (Preview.vertices), not per corner.
         patch = Patch(faces=faces, face_sizes=offsets[faces + 1] - offsets[faces], corners=np.zeros(0, np.int32),
                       uv=out["uv"], sigma=None, folded=np.zeros(len(faces), dtype=bool), source=polar.source,
                       normal=normal, polar_vertices=polar.vertices, polar_distance=polar.distance,
                       polar_angle=polar.angle)
-        preview = Preview(positions=out["positions"], uv=out["uv"], indices=out["triangles"],
+        preview = Preview(positions=out["positions"], uv=out["uv"], indices=out["triangles"], vertices=out["vertices"],
                           centre=np.asarray(source.get("point", point), dtype=float), patch=patch)
         t4 = clock()
         if timings is not None:
