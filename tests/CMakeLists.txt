@@ -126,7 +126,7 @@ if(DGPC_BUILD_PYTHON)
     set_tests_properties(blender_bench_place_gui_3x PROPERTIES
       ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon;LIBGL_ALWAYS_SOFTWARE=1" TIMEOUT 300)
   else()
-    foreach(t blender_gui_3x blender_gui_workflow_3x)
+    foreach(t blender_gui_3x blender_gui_workflow_3x blender_bench_place_gui_3x)
       add_test(NAME ${t} COMMAND sh -c "echo '${t}: skipped: no xvfb-run (scripts/setup.sh installs xvfb)'; exit 77")
       set_tests_properties(${t} PROPERTIES SKIP_RETURN_CODE 77)
     endforeach()
