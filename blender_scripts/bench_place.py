@@ -9,10 +9,12 @@ For each N (default 316 and 1000: 100k and 1M vertices) it builds an N x N quad 
 with a gentle wave and moves a decal of 0.1 x the bounding-box diagonal along a path
 of 40 mouse positions over the middle of the mesh. Each move is timed by part:
 ray (Scene.ray_cast from above on the evaluated mesh), locate (nearest point on the
-cage, SurfaceLocator), dgpc (the solver), uv (decal_uv, aspect, covered faces),
-triangles (preview triangles and their lift), batch (GPU batch: only with a GPU,
-i.e. when Blender runs with a window, e.g. under Xvfb). Prints `name,value` lines
-with medians over the moves (after two warm-up moves).
+cage, SurfaceLocator), dgpc (the solver's window query over the decal's rectangle),
+uv (_dgpc.decal_preview: the faces meeting the rectangle, their vertices' UVs and
+lifted positions, triangles), triangles (the Python wrapping of that), batch (GPU
+batch: only with a GPU, i.e. when Blender runs with a window, e.g. under Xvfb).
+Prints `name,value` lines with medians (min-max) over the moves (after two warm-up
+moves). With a window it quits Blender at the end (exit code 0).
 """
 
 import os
@@ -34,9 +36,18 @@ from bench_addon import wave_grid  # noqa: E402
 from dgpc_decal import decal_compute, stack  # noqa: E402
 
 
+def empty_scene():
+    """Every object and mesh removed. Not wm.read_factory_settings: after it, Blender 3.4
+    with a window (Xvfb) segfaults on quit, even with no add-on and nothing else run
+    (`read_factory_settings(use_empty=True); quit_blender()` is enough)."""
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+    for mesh in list(bpy.data.meshes):
+        bpy.data.meshes.remove(mesh)
+
+
 def bench(n, moves=40):
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    addon_utils.enable("dgpc_decal", default_set=False)
+    empty_scene()
     obj = wave_grid(n)
     diag = float(np.linalg.norm(np.array(obj.dimensions)))
     size = 0.1 * diag
@@ -89,6 +100,7 @@ def bench(n, moves=40):
 
 
 def main(argv):
+    addon_utils.enable("dgpc_decal", default_set=False)
     for n in [int(a) for a in argv] or [316, 1000]:
         bench(n)
 
@@ -96,4 +108,5 @@ def main(argv):
 if __name__ == "__main__":
     main(_addon_path.script_args(sys.argv) if "--" in sys.argv else sys.argv[1:])
     if not bpy.app.background:
+        empty_scene()  # quit saves the session to quit.blend: not a 1M-vertex grid
         bpy.ops.wm.quit_blender()

@@ -25,6 +25,9 @@ one also a line `stamp_decal: error: job I: ...`. Exit code 0: every job
 succeeded; 1: some job failed (the others still ran); 2: a usage error (a bad
 argument or jobs file, named in one line; no job ran). Points and up are in
 world space, the size is in world units, rotation in degrees, counter-clockwise.
+Every decal is recorded in its object's decal stack (obj.dgpc.decals) as the
+operator dgpc.stamp_decal(uv_layer=...) records it, so that the saved file's
+decals can be edited, moved, re-applied and removed in Blender.
 """
 
 import argparse
@@ -44,7 +47,7 @@ _addon_path.install()
 
 import bpy  # noqa: E402
 
-from dgpc_decal import core, material, stamping  # noqa: E402
+from dgpc_decal import material, stamping  # noqa: E402
 
 SCRIPT = os.path.abspath(__file__)
 OPTIONS = {"object": "--object", "point": "--point", "vertex": "--vertex", "cursor": "--cursor", "size": "--size",
@@ -86,12 +89,13 @@ def parse(argv):
     where.add_argument("--point", type=float, nargs=3, metavar=("X", "Y", "Z"),
                        help="at the surface point nearest X Y Z")
     where.add_argument("--vertex", type=int, help="at vertex K")
-    p.add_argument("--size", type=float, help="world size of the decal square")
+    p.add_argument("--size", type=float, help="world size of the decal's long side (the image gives its aspect)")
     p.add_argument("--rotation", type=float, help="degrees, counter-clockwise")
     p.add_argument("--up", type=float, nargs=3, metavar=("X", "Y", "Z"), help="world up (default +Z, or +Y)")
     p.add_argument("--uv-layer", help="UV layer to write (default Decal)")
     p.add_argument("--image", help="PNG to show through the decal UVs")
-    p.add_argument("--normal", help="tangent-space normal map PNG of the decal (needs --image)")
+    p.add_argument("--normal", help="tangent-space normal map PNG of the decal (without --image: a normal-only decal, "
+                   "masked by the map's alpha)")
     p.add_argument("--roughness", help="roughness of the decal: a PNG or a value in [0, 1]")
     p.add_argument("--metallic", help="metallic of the decal: a PNG or a value in [0, 1]")
     p.add_argument("--emission", help="emission PNG of the decal")
@@ -135,17 +139,24 @@ def stamp_decals(job: joblib.Job) -> list:
     if obj.mode != "OBJECT":
         bpy.context.view_layer.objects.active = obj
         bpy.ops.object.mode_set(mode="OBJECT")
-    done = []
-    # Channels and bakes go through the decal stack (its node groups carry the channels,
-    # its records tell the bake where the decals are); plain decals keep material.py's nodes.
-    stacked = job.bake or any(d.has_channels for d in job.decals)
-    for k, decal in enumerate(job.decals):
+
+    def in_decal(k, action, *args):
         try:
-            done.append(stamp_stacked(obj, decal) if stacked else stamp_one(obj, decal))
+            return action(*args)
         except Exception as error:
             if job.listed:
                 raise ValueError(f"decals[{k}]: {error_text(error)}") from error
             raise
+
+    # Everything a decal needs is checked for every decal before the first is written.
+    # Jobs that bake or export write no distortion colours (exporters carry a mesh's
+    # colours along as vertex colours).
+    colours = not (job.bake or job.export)
+    settings = [in_decal(k, decal_settings, obj, decal, job.bake, colours) for k, decal in enumerate(job.decals)]
+    check_room(obj, job)
+    # Every decal goes through the decal stack, recorded in obj.dgpc.decals as the operator
+    # records them, so that the saved file's decals can be edited, moved, re-applied and removed.
+    done = [in_decal(k, stamp_recorded, obj, decal, settings[k]) for k, decal in enumerate(job.decals)]
     if job.bake:
         bake_job(obj, job)
     if job.export:
@@ -157,22 +168,6 @@ def stamp_decals(job: joblib.Job) -> list:
 
         render.render_png(obj, os.path.abspath(job.render))
     return done
-
-
-def stamp_one(obj, decal: joblib.Decal) -> tuple:
-    settings = core.StampSettings(size=decal.size, rotation=math.radians(decal.rotation), up=decal.up)
-    result = stamping.stamp_object(obj, stamping.StampRequest(settings, uv_layer=decal.uv_layer, base=decal.base,
-                                                              point=decal.point, vertex=decal.vertex))
-    for warning in result.warnings:
-        print(f"stamp_decal: warning: {decal.uv_layer}: {warning}", file=sys.stderr)
-    if decal.image:
-        path = os.path.abspath(decal.image)
-        if not os.path.isfile(path):
-            raise ValueError(f"image '{decal.image}' does not exist")
-        material.add_decal_layer(obj, bpy.data.images.load(path, check_existing=True), decal.uv_layer)
-    print(f"stamp_decal: stamped '{decal.uv_layer}' on {obj.name}: {result.covered_faces} faces, "
-          f"max |sigma| {result.max_abs_sigma:.3f}, source {result.source['kind']}", flush=True)
-    return decal.uv_layer, int(result.covered_faces), float(result.max_abs_sigma)
 
 
 def _load_image(path, what, data=False):
@@ -205,30 +200,84 @@ def channel_settings(decal: joblib.Decal) -> dict:
     return out
 
 
-def stamp_stacked(obj, decal: joblib.Decal) -> tuple:
-    """One decal through the decal stack (the named layer's contract: [0, 1] UVs inside,
-    (-1, -1) elsewhere, and its _distance and _angle attributes), with its channels."""
-    from dgpc_decal import decal_logic, stack
+def decal_settings(obj, decal: joblib.Decal, bake: bool = False, colours: bool = True) -> dict:
+    """The stack record's fields of a jobs-file decal, as the operator
+    dgpc.stamp_decal(uv_layer=...) sets them; its layer's names and its images are
+    checked here, before anything is written (ValueError)."""
+    from dgpc_decal import bl_mesh, decal_logic
 
-    if decal.image is None:
-        raise ValueError("a decal without 'image' cannot be baked: give it an image")
-    image = _load_image(decal.image, "decal")
-    where = {"vertex": decal.vertex} if decal.base == "VERTEX" else {
-        "point": tuple(decal.point) if decal.base == "POINT" else tuple(bpy.context.scene.cursor.location)}
-    up = (0.0, 0.0, 0.0)
+    if bake and decal.image is None and decal.normal is None:
+        raise ValueError("a decal without 'image' or 'normal' cannot be baked: give it one")
+    n_vertices = len(obj.data.vertices)
+    if decal.vertex is not None and not decal.vertex < n_vertices:
+        raise ValueError(f"vertex {decal.vertex} is out of range for {n_vertices} vertices")
+    names = stamping.attribute_names(decal.uv_layer)
+    image = None
+    if decal.image is not None or decal.normal is not None:
+        material.check_uv_layer(decal.uv_layer)  # the material's UV Map node must read it
+    bl_mesh.check_names(obj.data, decal.uv_layer, names[0] if colours else None, names[1:])
+    if decal.image is not None:
+        image = _load_image(decal.image, "decal")
+    up = (0.0, 0.0, 0.0)  # zero: the default up at the base point
     if decal.up is not None:
         from mathutils import Vector
 
         up = tuple(obj.matrix_world.to_3x3().inverted_safe() @ Vector(decal.up))
-    settings = dict(size=decal.size, rotation=math.radians(decal.rotation), up=up, image=image,
-                    aspect=decal_logic.image_aspect(*image.size), uv_layer=decal.uv_layer, name=decal.uv_layer,
-                    **channel_settings(decal))
-    record, report = stack.stamp(obj, settings, where)
+    channels = channel_settings(decal)
+    shape = image or channels.get("normal_image")  # a normal-only decal takes its map's shape
+    return dict(size=decal.size, rotation=math.radians(decal.rotation), up=up, image=image,
+                aspect=decal_logic.image_aspect(*shape.size) if shape is not None else 1.0,
+                uv_layer=decal.uv_layer, name=decal.uv_layer, write_colors=colours, **channels)
+
+
+def check_room(obj, job: joblib.Job) -> None:
+    """The job's new UV layers fit in the mesh (checked per layer as each is written,
+    which would leave the first decals written when a later one has no room)."""
+    from dgpc_decal import bl_compat
+
+    mesh = obj.data
+    new = [(k, d.uv_layer) for k, d in enumerate(job.decals) if mesh.uv_layers.get(d.uv_layer) is None]
+    room = bl_compat.MAX_UV_MAPS - len(mesh.uv_layers)
+    if len(new) > room:
+        k, name = new[max(room, 0)]
+        message = (f"cannot add UV layer '{name}': the mesh has {len(mesh.uv_layers)} UV maps, the job's decals "
+                   f"add {len(new)}, and a mesh holds at most {bl_compat.MAX_UV_MAPS}")
+        raise ValueError(f"decals[{k}]: {message}" if job.listed else message)
+
+
+def stamp_recorded(obj, decal: joblib.Decal, settings: dict) -> tuple:
+    """One decal through the decal stack: its named layer's contract ([0, 1] UVs inside,
+    (-1, -1) elsewhere, its _distortion, _distance and _angle attributes), its image's
+    node group and channels, and its record in obj.dgpc.decals."""
+    from dgpc_decal import stack
+
+    where = {"vertex": decal.vertex} if decal.base == "VERTEX" else {
+        "point": tuple(decal.point) if decal.base == "POINT" else tuple(bpy.context.scene.cursor.location)}
+    record, report = stack.stamp(obj, settings, where, strict_up=True)  # a given up along the normal fails
+    drop_unrecorded_nodes(obj, decal.uv_layer)
     for warning in report.warnings:
         print(f"stamp_decal: warning: {decal.uv_layer}: {warning}", file=sys.stderr)
     print(f"stamp_decal: stamped '{decal.uv_layer}' on {obj.name}: {report.covered_faces} faces, "
-          f"max |sigma| {report.max_abs_sigma:.3f}", flush=True)
-    return decal.uv_layer, int(report.covered_faces), float(report.max_abs_sigma)
+          f"max |sigma| {report.largest_abs_sigma:.3f}, source {report.source.get('kind', '?')}", flush=True)
+    return decal.uv_layer, int(report.covered_faces), float(report.largest_abs_sigma)
+
+
+def drop_unrecorded_nodes(obj, uv_layer: str) -> None:
+    """Files these scripts wrote before decals were recorded mix a layer's image with
+    four loose nodes (UV Map, Image, Principled, Mix; material.py's): the layer's decal
+    now has its node group, so they go, and what they mixed over is linked on."""
+    for slot in obj.material_slots:
+        tree = slot.material.node_tree if slot.material else None
+        if tree is None:
+            continue
+        nodes = [n for n in tree.nodes if n.get(material.TAG, "").partition(":")[2] == uv_layer]
+        for mix in (n for n in nodes if n.get(material.TAG, "").startswith("Mix:")):
+            below = mix.inputs[1].links[0].from_socket if mix.inputs[1].is_linked else None
+            for link in list(mix.outputs[0].links):
+                if below is not None:
+                    tree.links.new(below, link.to_socket)
+        for node in nodes:
+            tree.nodes.remove(node)
 
 
 def bake_job(obj, job: joblib.Job):
@@ -249,6 +298,8 @@ def export_gltf(obj, path: str):
     """The object alone, with Blender's bundled glTF exporter."""
     import addon_utils
 
+    from dgpc_decal import bake
+
     if not addon_utils.check("io_scene_gltf2")[1]:
         addon_utils.enable("io_scene_gltf2", default_set=False)
     folder = os.path.dirname(path)
@@ -259,7 +310,7 @@ def export_gltf(obj, path: str):
     obj.select_set(True)
     bpy.context.view_layer.objects.active = obj
     fmt = "GLB" if path.lower().endswith(".glb") else "GLTF_SEPARATE"
-    bpy.ops.export_scene.gltf(filepath=path, export_format=fmt, use_selection=True)
+    bpy.ops.export_scene.gltf(filepath=path, export_format=fmt, use_selection=True, **bake.gltf_options())
     print(f"stamp_decal: exported {obj.name} to {path}", flush=True)
 
 
@@ -275,11 +326,21 @@ def error_text(error) -> str:
     return joblib.one_line(text)
 
 
+def ensure_registered():
+    """The decal stack (obj.dgpc) exists once the add-on is registered; the scripts
+    run it straight from the build, so they enable it themselves where it is not."""
+    if "dgpc" not in bpy.types.Object.bl_rna.properties:
+        import addon_utils
+
+        addon_utils.enable("dgpc_decal", default_set=False)
+
+
 def execute(job: joblib.Job, base: str | None) -> dict:
     """Runs one job and returns its report record (file as in the job). base: the
     file a job without "file" starts from, or None to stamp the open file as it is."""
     start = time.perf_counter()
     try:
+        ensure_registered()
         start_file = job.file or base
         if start_file:
             open_fresh(start_file)

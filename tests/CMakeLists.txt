@@ -44,12 +44,12 @@ endif()
 if(DGPC_BUILD_PYTHON)
   # pytest on the module and the add-on's pure logic, with Blender's Python (3.11).
   add_test(NAME pytest
-    COMMAND ${DGPC_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    COMMAND ${DGPC_PYTHON} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(pytest PROPERTIES ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_BINARY_DIR}/addon;DGPC_CLI=$<TARGET_FILE:dgpc_cli>")
   if(DGPC_PYTHON313_USED)  # the same on Blender 5.x's Python, with its own build of the module
     add_test(NAME pytest_py313
-      COMMAND ${DGPC_PYTHON313_USED} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+      COMMAND ${DGPC_PYTHON313_USED} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(pytest_py313 PROPERTIES ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_BINARY_DIR}/addon;DGPC_CLI=$<TARGET_FILE:dgpc_cli>")
   endif()
@@ -112,9 +112,24 @@ if(DGPC_BUILD_PYTHON)
     set_tests_properties(blender_gui_3x PROPERTIES
       ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon;DGPC_ADDON_ZIP=${CMAKE_BINARY_DIR}/dgpc_decal.zip;BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/gui_user/scripts;BLENDER_USER_CONFIG=${CMAKE_BINARY_DIR}/gui_user/config;LIBGL_ALWAYS_SOFTWARE=1"
       TIMEOUT 600)
+    # Issue 10's "Done when" as one walkthrough: install, pick an image, place three decals
+    # live on a subdivided Suzanne, reorder, edit one, subdivide, re-apply, render.
+    add_test(NAME blender_gui_workflow_3x COMMAND ${DGPC_XVFB_RUN} -a -s "-screen 0 1280x800x24" ${DGPC_BLENDER}
+      --factory-startup --enable-event-simulate --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/gui_workflow.py)
+    set_tests_properties(blender_gui_workflow_3x PROPERTIES
+      ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon;DGPC_ADDON_ZIP=${CMAKE_BINARY_DIR}/dgpc_decal.zip;BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/gui_workflow_user/scripts;BLENDER_USER_CONFIG=${CMAKE_BINARY_DIR}/gui_workflow_user/config;LIBGL_ALWAYS_SOFTWARE=1"
+      TIMEOUT 600)
+    # The live-placement benchmark with its GPU batch, on a small grid: it must quit
+    # cleanly (exit 0; it segfaulted on quit after wm.read_factory_settings).
+    add_test(NAME blender_bench_place_gui_3x COMMAND ${DGPC_XVFB_RUN} -a -s "-screen 0 1280x800x24" ${DGPC_BLENDER}
+      --factory-startup --python-exit-code 1 --python ${PROJECT_SOURCE_DIR}/blender_scripts/bench_place.py -- 40)
+    set_tests_properties(blender_bench_place_gui_3x PROPERTIES
+      ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon;LIBGL_ALWAYS_SOFTWARE=1" TIMEOUT 300)
   else()
-    add_test(NAME blender_gui_3x COMMAND sh -c "echo 'blender_gui_3x: skipped: no xvfb-run (scripts/setup.sh installs xvfb)'; exit 77")
-    set_tests_properties(blender_gui_3x PROPERTIES SKIP_RETURN_CODE 77)
+    foreach(t blender_gui_3x blender_gui_workflow_3x blender_bench_place_gui_3x)
+      add_test(NAME ${t} COMMAND sh -c "echo '${t}: skipped: no xvfb-run (scripts/setup.sh installs xvfb)'; exit 77")
+      set_tests_properties(${t} PROPERTIES SKIP_RETURN_CODE 77)
+    endforeach()
   endif()
 endif()
 

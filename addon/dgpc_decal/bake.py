@@ -20,7 +20,10 @@ import numpy as np
 
 from . import bake_logic, bl_compat, decal_logic
 
-SAMPLES = 4  # per texel: enough to anti-alias the decal's edge (emission has no noise)
+# Samples per texel. One is Cycles' texel centre, exactly (no jitter, no noise): every channel
+# is the value there, as an emission of a constant needs. More are jittered over the texel and
+# averaged: anti-aliased decal edges, for a little noise along them.
+SAMPLES = 1
 SHADER_SKIP = {"ShaderNodeMixShader", "ShaderNodeAddShader", "ShaderNodeGroup", "NodeReroute",
                "ShaderNodeOutputMaterial", "NodeGroupInput", "NodeGroupOutput"}
 
@@ -48,8 +51,21 @@ def target_uv_name(obj, uv_map: str) -> str:
     return name
 
 
+def _faces_under_object(obj, src) -> np.ndarray:
+    """Faces of `obj` under a mesh-decal object: those nearest to its face centres (the object
+    is a copy of the decal's faces, lifted off the surface a little)."""
+    to_local = obj.matrix_world.inverted_safe() @ src.matrix_world
+    faces = set()
+    for poly in src.data.polygons:
+        hit, _, _, face = obj.closest_point_on_mesh(to_local @ poly.center)
+        if hit and face >= 0:
+            faces.add(face)
+    return np.array(sorted(faces), dtype=np.int64)
+
+
 def decal_faces(obj) -> np.ndarray:
-    """Faces under a visible layer decal (any corner on its UVs)."""
+    """Faces under a visible decal: a layer decal's (any corner on its UVs) and a mesh-decal
+    object's (the faces beneath it)."""
     from . import stack
 
     mesh = obj.data
@@ -66,6 +82,8 @@ def decal_faces(obj) -> np.ndarray:
             under |= stack.occupied_faces(uv, offsets)
         else:
             under |= stack._decal_faces_on_layer(uv, offsets, d)
+    for d in object_decals(obj):
+        under[_faces_under_object(obj, d.decal_object)] = True
     return under, offsets
 
 
@@ -157,6 +175,193 @@ def _bake_materials(obj, channel, image, made):
     return copies
 
 
+# === Mesh-decal objects: Cycles' selected-to-active bake onto the target, composited by mask
+
+
+def _surface_mix(tree):
+    """(output node, the Mix Shader the surface rests on or None) of a mesh-decal material:
+    decal_material.decal_object_material mixes its Principled over Transparent by alpha x opacity."""
+    from . import decal_material
+
+    output = decal_material._output_node(tree)
+    if output is None or not output.inputs["Surface"].is_linked:
+        return output, None
+    node = output.inputs["Surface"].links[0].from_node
+    return output, node if node.bl_idname == "ShaderNodeMixShader" else None
+
+
+def _object_bake_material(source, channel, made):
+    """A copy of a mesh-decal object's material for one bake: 'MASK' emits its alpha x
+    opacity; a channel emits that channel of its shader with the mask left out (NORMAL: the
+    shader itself, for Cycles' NORMAL pass)."""
+    mat = source.copy() if source is not None else bpy.data.materials.new("DGPC bake decal")
+    made.append(mat)
+    bl_compat.ensure_node_tree(mat)
+    tree = mat.node_tree
+    output, mix = _surface_mix(tree)
+    if output is None:
+        output = tree.nodes.new("ShaderNodeOutputMaterial")
+    if channel == "MASK":
+        emit = tree.nodes.new("ShaderNodeEmission")
+        if mix is not None and mix.inputs[0].is_linked:
+            tree.links.new(mix.inputs[0].links[0].from_socket, emit.inputs["Color"])
+        else:
+            factor = mix.inputs[0].default_value if mix is not None else 1.0
+            emit.inputs["Color"].default_value = (factor, factor, factor, 1.0)
+        tree.links.new(emit.outputs[0], output.inputs["Surface"])
+        return mat
+    if mix is not None and mix.inputs[2].is_linked:
+        tree.links.new(mix.inputs[2].links[0].from_socket, output.inputs["Surface"])
+        tree.nodes.remove(mix)
+    if channel != "NORMAL":
+        _route_tree(tree, channel, made)
+    return mat
+
+
+def _float_image(name, size, data):
+    image = bpy.data.images.new(name, size, size, alpha=True, float_buffer=True)
+    if data:
+        image.colorspace_settings.name = "Non-Color"
+    image.pixels.foreach_set(np.zeros(size * size * 4, dtype=np.float32))
+    return image
+
+
+def _pixels(image):
+    px = np.empty(len(image.pixels), dtype=np.float32)
+    image.pixels.foreach_get(px)
+    return px.reshape(-1, 4)
+
+
+def _srgb_to_linear(c):
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def _linear_to_srgb(c):
+    c = np.clip(c, 0.0, 1.0)
+    return np.where(c <= 0.0031308, c * 12.92, 1.055 * c ** (1 / 2.4) - 0.055)
+
+
+def composite(base, value, mask, channel):
+    """base (N x 4, the image's own encoding) with a decal's value (N x 4, linear float) over
+    it by mask (N): colours mix in linear light, normals as decoded vectors, renormalised;
+    the data channels as values."""
+    out = base.copy()
+    f = np.clip(mask, 0.0, 1.0)[:, None]
+    b, v = base[:, :3].astype(np.float64), value[:, :3].astype(np.float64)
+    if channel in ("COLOR", "EMISSION"):
+        out[:, :3] = _linear_to_srgb(_srgb_to_linear(b) + f * (v - _srgb_to_linear(b)))
+    elif channel == "NORMAL":
+        n = (2 * b - 1) + f * ((2 * v - 1) - (2 * b - 1))
+        length = np.linalg.norm(n, axis=1, keepdims=True)
+        n = np.where(length > 1e-8, n / np.maximum(length, 1e-8), 2 * b - 1)
+        out[:, :3] = 0.5 * n + 0.5
+    else:
+        out[:, :3] = b + f * (v - b)
+    return out
+
+
+def object_decals(obj) -> list:
+    """The visible mesh-decal objects of the stack, in stack order (they lie over the surface,
+    so over every layer decal: that is how they render, and how they are baked)."""
+    out = []
+    for d in obj.dgpc.decals:
+        src = d.decal_object if d.kind == "OBJECT" else None
+        if src is None or d.hide or d.opacity <= 0 or src.type != "MESH" or src.hide_render:
+            continue
+        if bpy.context.view_layer.objects.get(src.name) is None:
+            continue
+        out.append(d)
+    return out
+
+
+def _island_texels(obj, uv_name, size, made) -> np.ndarray:
+    """Texels Cycles bakes on the target UV map (no margin): an emission bake of 1 into a
+    cleared image; True where it wrote."""
+    from . import decal_material
+
+    image = _float_image("DGPC bake islands", size, True)
+    made.append(image)  # removed once read
+    for slot, mat in zip(obj.material_slots, _bake_materials(obj, "NORMAL", image, made)):
+        slot.material = mat
+        tree = mat.node_tree
+        output = decal_material._output_node(tree) or tree.nodes.new("ShaderNodeOutputMaterial")
+        emit = tree.nodes.new("ShaderNodeEmission")
+        emit.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+        tree.links.new(emit.outputs[0], output.inputs["Surface"])
+    result = bpy.ops.object.bake(type="EMIT", margin=0, use_clear=False, target="IMAGE_TEXTURES", uv_layer=uv_name)
+    if result != {"FINISHED"}:
+        raise ValueError("Cycles could not bake the target's UV islands")
+    island = _pixels(image)[:, 3] > 0.5
+    made.remove(image)
+    bpy.data.images.remove(image)
+    return island
+
+
+def object_decal_margin(value, mask, island, size, margin):
+    """A mesh-decal object's bake (value N x 4, mask N) grown into the margin around the
+    target's UV islands (what Cycles' margin does for the rest): premultiplied by the mask,
+    so the margin takes the mean of the island texels beside it, decal or not. Only the
+    decal's box (plus the margin) is touched."""
+    grid_mask = mask.reshape(size, size)
+    rows, cols = np.nonzero(grid_mask > 0)
+    if not len(rows) or margin <= 0:
+        return value, mask
+    y0, y1 = max(0, rows.min() - margin - 1), min(size, rows.max() + margin + 2)
+    x0, x1 = max(0, cols.min() - margin - 1), min(size, cols.max() + margin + 2)
+    box = (slice(y0, y1), slice(x0, x1))
+    f = grid_mask[box].astype(np.float64)
+    data = np.concatenate([value.reshape(size, size, 4)[box][..., :3] * f[..., None], f[..., None]], axis=-1)
+    grid = island.reshape(size, size)[box]
+    data = bake_logic.dilate(data, grid, ~grid, margin)
+    value, mask = value.copy(), mask.copy()
+    grown = data[..., 3]
+    colour = np.where(grown[..., None] > 0, data[..., :3] / np.maximum(grown, 1e-12)[..., None], 0.0)
+    value.reshape(size, size, 4)[box][..., :3] = colour
+    mask.reshape(size, size)[box] = grown
+    return value, mask
+
+
+def _bake_object_decal(obj, decal, channel, uv_name, size, made, masks):
+    """Bake one mesh-decal object onto the target's UVs: (value N x 4, mask N), the mask 0 at
+    texels whose ray misses the decal object."""
+    src = decal.decal_object
+    extrusion = max(0.02 * float(decal.size), 1e-4)  # well above its lift off the surface
+    source_mats = [slot.material for slot in src.material_slots]
+    hidden = src.hide_get()
+    src.hide_set(False)
+    try:
+        passes = ([] if decal.uid in masks else ["MASK"]) + [channel]
+        for kind in passes:
+            image = _float_image(f"DGPC bake {kind.lower()}", size, kind != "COLOR" and kind != "EMISSION")
+            made.append(image)  # removed as soon as read (below), or with the rest on an error
+            targets = _bake_materials(obj, "NORMAL", image, made)  # the active image; the shader is unused
+            for slot, mat in zip(obj.material_slots, targets):
+                slot.material = mat
+            for slot, mat in zip(src.material_slots, source_mats):
+                slot.material = _object_bake_material(mat, kind, made)
+            src.select_set(True)
+            obj.select_set(True)
+            bpy.context.view_layer.objects.active = obj
+            kwargs = dict(type="NORMAL", normal_space="TANGENT") if kind == "NORMAL" else dict(type="EMIT")
+            result = bpy.ops.object.bake(margin=0, use_clear=False, target="IMAGE_TEXTURES", uv_layer=uv_name,
+                                         use_selected_to_active=True, cage_extrusion=extrusion,
+                                         max_ray_distance=2 * extrusion, **kwargs)
+            if result != {"FINISHED"}:
+                raise ValueError(f"Cycles could not bake mesh-decal object '{src.name}' ({kind.lower()})")
+            if kind == "MASK":
+                masks[decal.uid] = _pixels(image)[:, 0]  # alpha x opacity (the material's Opacity node)
+            else:
+                value = _pixels(image)
+            made.remove(image)
+            bpy.data.images.remove(image)
+    finally:
+        for slot, mat in zip(src.material_slots, source_mats):
+            slot.material = mat
+        src.select_set(False)
+        src.hide_set(hidden)
+    return value, masks[decal.uid]
+
+
 # === The bake
 
 
@@ -165,21 +370,6 @@ def _new_image(name, size, channel):
     if channel in bake_logic.DATA_CHANNELS:
         image.colorspace_settings.name = "Non-Color"
     return image
-
-
-def _check_baked(image, channel):
-    """Refuse an image the bake left as cleared: Debian's Blender 3.4.1 runs Cycles' bake
-    to the end and writes nothing (every pass, even a plain emission plane)."""
-    if channel not in ("COLOR", "NORMAL"):
-        return
-    px = np.empty(len(image.pixels), dtype=np.float32)
-    image.pixels.foreach_get(px)
-    rgb = px.reshape(-1, 4)[:, :3]
-    cleared = 0.0 if channel == "COLOR" else rgb[0, 0]
-    if np.all(rgb == cleared) and (channel == "COLOR" or abs(cleared - 0.5) < 0.01):
-        raise ValueError(f"Cycles baked nothing into the {channel.lower()} image (Blender "
-                         f"{bpy.app.version_string.split()[0]}; Debian's 3.4.1 is known to): bake in Blender 4.x "
-                         "or 5.x, or check that the object has faces inside [0, 1] on the UV map")
 
 
 def _folder(folder: str) -> str:
@@ -246,7 +436,7 @@ def baked_material(obj, originals, uv_name, images):
 
 def _remove_decal_layers(obj):
     """After the bake: the layer decals' UVs, attributes, node groups and records go
-    (mesh-decal objects stay, they were not baked)."""
+    (mesh-decal objects stay: they are separate objects, hide or delete them yourself)."""
     from . import decal_material, stack
 
     decals = obj.dgpc.decals
@@ -275,6 +465,8 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
         raise ValueError(f"size must be 1 to 16384 texels, got {size}")
     if int(margin) < 0:
         raise ValueError(f"margin must be >= 0 texels, got {margin}")
+    if int(samples) < 1:
+        raise ValueError(f"samples must be >= 1 per texel, got {samples}")
     channels = bake_logic.parse_channels(channels)
     if obj.mode != "OBJECT":
         bpy.context.view_layer.objects.active = obj
@@ -284,9 +476,7 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
     if not check.ok:
         raise ValueError("; ".join(check.errors))
     warnings = list(check.warnings)
-    skipped = [d.name for d in obj.dgpc.decals if d.kind == "OBJECT" and not d.hide]
-    if skipped:
-        warnings.append(f"mesh-decal objects are not baked ({', '.join(skipped)}): they stay separate objects")
+    on_top = object_decals(obj)
     path = _folder(folder)
     if not obj.material_slots:
         obj.data.materials.append(bpy.data.materials.new(f"{obj.name} Base"))
@@ -301,13 +491,19 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
     active = bpy.context.view_layer.objects.active
     previous = obj.get("dgpc_baked_files", [])
     ours = [bpy.path.abspath(p) for p in previous] if previous else []
-    images, files, made = {}, {}, []
+    images, files, made, masks, island = {}, {}, [], {}, None
     start = time.perf_counter()
     try:
         render.engine = "CYCLES"
         scene.cycles.device = "CPU"
         saved["samples"] = scene.cycles.samples
-        scene.cycles.samples = max(1, int(samples))
+        scene.cycles.samples = int(samples)
+        saved["adaptive"] = scene.cycles.use_adaptive_sampling
+        scene.cycles.use_adaptive_sampling = False  # every texel gets its samples
+        # A bake has nothing to denoise, and where Cycles is built without OpenImageDenoise
+        # (Debian's 3.4.1) a denoised bake silently writes zeros into every texel.
+        saved["denoising"] = scene.cycles.use_denoising
+        scene.cycles.use_denoising = False
         for o in selected:
             o.select_set(False)
         obj.select_set(True)
@@ -331,7 +527,19 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
                 raise ValueError(f"Cycles could not bake the {channel.lower()} channel")
             for slot, mat in zip(obj.material_slots, originals):
                 slot.material = mat
-            _check_baked(image, channel)
+            if on_top:
+                px = _pixels(image)
+                if island is None and int(margin) > 0:
+                    island = _island_texels(obj, uv_name, int(size), made)
+                for decal in on_top:
+                    value, mask = _bake_object_decal(obj, decal, channel, uv_name, int(size), made, masks)
+                    if island is not None:
+                        value, mask = object_decal_margin(value, mask, island, int(size), int(margin))
+                    hit = mask > 0  # the texels under the decal object (and its margin)
+                    px[hit] = composite(px[hit], value[hit], mask[hit], channel)
+                for slot, mat in zip(obj.material_slots, originals):
+                    slot.material = mat
+                image.pixels.foreach_set(px.astype(np.float32).ravel())
             file = bake_logic.file_path(path, obj.name, channel, os.path.exists, ours)
             image.filepath_raw = file
             image.file_format = "PNG"
@@ -356,6 +564,8 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
         for block in made:
             if isinstance(block, bpy.types.Material):
                 bpy.data.materials.remove(block)
+            elif isinstance(block, bpy.types.Image):
+                bpy.data.images.remove(block)
             else:
                 bpy.data.node_groups.remove(block)
         render.engine = saved["engine"]
@@ -363,6 +573,10 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
             scene.cycles.device = saved["device"]
         if "samples" in saved:
             scene.cycles.samples = saved["samples"]
+        if "adaptive" in saved:
+            scene.cycles.use_adaptive_sampling = saved["adaptive"]
+        if "denoising" in saved:
+            scene.cycles.use_denoising = saved["denoising"]
         if saved_uv[0]:
             mesh.uv_layers.active_index = mesh.uv_layers.find(saved_uv[0])
         if saved_uv[1]:
@@ -382,6 +596,15 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
         _remove_decal_layers(obj)
     return {"material": mat, "images": files, "warnings": warnings, "uv_map": uv_name,
             "seconds": time.perf_counter() - start}
+
+
+def gltf_options() -> dict:
+    """Keyword arguments for Blender's glTF exporter of a baked object: no vertex colours.
+    The stack's geodesic colour attributes are not part of the look; Blender 3.x's exporter
+    writes every colour attribute as COLOR_0, which importers multiply into the base colour
+    (4.x only writes those a material reads, and the baked material reads none)."""
+    props = bpy.ops.export_scene.gltf.get_rna_type().properties
+    return {"export_colors": False} if "export_colors" in props else {}
 
 
 class DGPC_OT_bake_decals(bpy.types.Operator):
@@ -405,6 +628,10 @@ class DGPC_OT_bake_decals(bpy.types.Operator):
         default=set(bake_logic.CHANNELS))
     keep_decal_layers: bpy.props.BoolProperty(name="Keep Decal Layers", default=True,
                                               description="Keep the decals' UV layers and stack records")
+    samples: bpy.props.IntProperty(name="Samples", default=SAMPLES, min=1, soft_max=64, max=4096,
+                                   description="Cycles samples per texel: 1 takes each texel's centre exactly; "
+                                               "more average jittered samples over the texel (anti-aliased "
+                                               "decal edges)")
 
     @classmethod
     def poll(cls, context):
@@ -428,7 +655,7 @@ class DGPC_OT_bake_decals(bpy.types.Operator):
             wm.progress_begin(0, len(self.channels) or 1)
         try:
             result = bake_decals(obj, self.uv_map, self.size, self.margin, self.folder, self.channels,
-                                 self.keep_decal_layers, progress=progress, log=log)
+                                 self.keep_decal_layers, samples=self.samples, progress=progress, log=log)
         except (ValueError, RuntimeError) as error:
             self.report({"ERROR"}, str(error))
             return {"CANCELLED"}

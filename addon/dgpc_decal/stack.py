@@ -16,7 +16,7 @@ import bpy
 import numpy as np
 from mathutils import Matrix, Vector
 
-from . import bl_compat, bl_mesh, core, decal_compute, decal_logic, decal_material, stamping
+from . import bl_compat, bl_mesh, core, decal_compute, decal_logic, decal_material, material, stamping
 
 CACHE = stamping.CACHE  # one native mesh per Blender mesh, shared with the scripts' path
 OUTSIDE = np.array(core.OUTSIDE_UV, dtype=np.float32)
@@ -29,9 +29,11 @@ LIFT = 2e-3  # mesh-decal objects: offset along the normals, relative to the dec
 @dataclass
 class Report:
     covered_faces: int = 0
-    max_abs_sigma: float = 0.0
+    max_abs_sigma: float = 0.0      # the artist's "stretch up to" (decal_logic.typical_stretch)
     warnings: list = field(default_factory=list)
     infos: list = field(default_factory=list)
+    largest_abs_sigma: float = 0.0  # the largest |sigma| of an unfolded face (the scripts' report)
+    source: dict = field(default_factory=dict)
 
     def message(self, decal) -> str:
         where = (f"layer '{decal.uv_layer}'" + (f", tile {decal.tile}" if not decal.user_layer else "")
@@ -219,7 +221,9 @@ def anchor_source(decal, wm: WorldMesh, entry) -> dict:
 
 def unplace(obj, decal, wm: WorldMesh | None = None, keep_user_layer: bool = False) -> None:
     """Take the decal's UVs, colours and mesh-decal object off (its record and node group
-    stay). `keep_user_layer`: a named layer stays, to be written over at once."""
+    stay). `keep_user_layer`: the decal is written again at once, so a named layer and
+    the colour attribute stay, to be written over (place() removes the colours if it
+    writes none): making a corner attribute costs more than writing it."""
     mesh = obj.data
     if decal.kind == "OBJECT":
         other = decal.decal_object
@@ -233,9 +237,8 @@ def unplace(obj, decal, wm: WorldMesh | None = None, keep_user_layer: bool = Fal
                     bpy.data.materials.remove(m)
         decal.decal_object = None
         return
-    if decal.user_layer and keep_user_layer:
-        return  # its layers (colours too) are written over at once, or the stale colour removed (place)
-    _remove_attribute(mesh, colour_name(decal))
+    if not keep_user_layer:
+        _remove_attribute(mesh, colour_name(decal))
     if not decal.uv_layer or mesh.uv_layers.get(decal.uv_layer) is None:
         return
     if decal.user_layer:
@@ -325,9 +328,10 @@ def _vertex_normals(positions, face_offsets, corner_vertices) -> np.ndarray:
     return normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-30)
 
 
-def _make_decal_object(obj, decal, patch, wm: WorldMesh):
+def _make_decal_object(obj, decal, patch, wm: WorldMesh, reason: str):
     """A conforming mesh-decal object: the covered faces lifted along their normals,
-    with their own UVs and material, parented to the target."""
+    with their own UVs and material, parented to the target. `reason`: 'EXTRACTED'
+    (on request) or 'NO_ROOM' (every layer had something where it goes)."""
     corner_vertices = wm.world.corner_vertices[patch.corners]
     used, remap = np.unique(corner_vertices, return_inverse=True)
     offsets = np.concatenate(([0], np.cumsum(patch.face_sizes))).astype(np.int32)
@@ -357,23 +361,33 @@ def _make_decal_object(obj, decal, patch, wm: WorldMesh):
     decal_obj.hide_viewport = decal_obj.hide_render = decal.hide
     decal.decal_object = decal_obj
     mesh.materials.append(decal_material.decal_object_material(decal, "UVMap"))
-    decal.kind, decal.uv_layer, decal.tile = "OBJECT", "", 0
+    decal.kind, decal.uv_layer, decal.tile, decal.object_reason = "OBJECT", "", 0, reason
 
 
 def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_layer: dict | None = None,
-          make_active: bool = False, force_object: bool = False, before_write=None) -> Report:
-    """Compute the decal at its anchor (or at `source`) and write it where it fits.
-    The record's anchor, extent and layer follow. `before_write` runs once the
-    computation has succeeded, before anything is written."""
+          make_active: bool = False, force_object: bool = False, before_write=None, strict_up: bool = False) -> Report:
+    """Compute the decal at its anchor (or at `source`) and write it where it fits:
+    its named layer, else the first shared layer with room, else a mesh-decal
+    object. A decal extracted as an object on request stays one (`force_object`
+    extracts). The record's anchor, extent and layer follow. `before_write` runs
+    once the computation has succeeded, before anything is written. `strict_up`: an up
+    along the surface normal is refused (the scripts' explicit up) rather than replaced
+    by the default up (a view looking straight at the surface)."""
     entry = wm.entry()
     if source is None:
         source = anchor_source(decal, wm, entry)
     patch = decal_compute.compute_patch(entry, source, shape_of(decal, wm), with_sigma=True)
     if len(patch.faces) == 0 and not decal.user_layer:
         raise ValueError(f"decal '{decal.name}' covers no face there")
+    up = shape_of(decal, wm).up
+    if strict_up and up is not None and np.linalg.norm(np.cross(up, patch.normal)) <= 1e-6 * np.linalg.norm(
+            up) * np.linalg.norm(patch.normal):  # where decal_compute would put the default up instead
+        raise ValueError("up direction is parallel to the surface normal at the base point")
     if decal.user_layer:  # refused names are refused before anything is written
         names = stamping.attribute_names(decal.uv_layer)
         bl_mesh.check_names(obj.data, decal.uv_layer, names[0] if decal.write_colors else None, names[1:])
+        if decal.image is not None:  # its material's UV Map node must be able to read the layer
+            material.check_uv_layer(decal.uv_layer)
     if before_write is not None:
         before_write()
     face, point = decal_compute.source_face_point(patch.source, wm.world)
@@ -383,20 +397,21 @@ def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_lay
     decal.stretch = patch.max_abs_sigma
     mesh = obj.data
     occupied_by_layer = {} if occupied_by_layer is None else occupied_by_layer
-    if force_object or decal.kind == "OBJECT" and not decal.user_layer:
-        _make_decal_object(obj, decal, patch, wm)
+    extracted = decal.kind == "OBJECT" and decal.object_reason == "EXTRACTED" and not decal.user_layer
+    if force_object or extracted:
+        _make_decal_object(obj, decal, patch, wm, "EXTRACTED")
     else:
         decal.kind = "LAYER"
         if not _write_layer(obj, decal, patch, wm, occupied_by_layer, make_active):
-            _make_decal_object(obj, decal, patch, wm)
-    if decal.kind == "LAYER":
-        if decal.write_colors:
-            name = colour_name(decal)
-            bl_mesh.write_corner_colors(mesh, name, _colours(patch, entry))
-        else:
-            _remove_attribute(mesh, colour_name(decal))  # a stale colour of this decal
+            _make_decal_object(obj, decal, patch, wm, "NO_ROOM")
+    if decal.kind == "LAYER" and decal.write_colors:
+        bl_mesh.write_corner_colors(mesh, colour_name(decal), _colours(patch, entry))
+    else:
+        _remove_attribute(mesh, colour_name(decal))  # a stale colour of this decal (or of its layer, now an object)
     mesh.update()
-    report = Report(len(patch.faces), patch.max_abs_sigma)
+    unfolded = np.abs(patch.sigma[~patch.folded]) if patch.sigma is not None else np.zeros(0)
+    report = Report(len(patch.faces), patch.max_abs_sigma, largest_abs_sigma=float(unfolded.max(initial=0.0)),
+                    source=patch.source)
     if patch.folded.any():
         report.warnings.append(f"{int(patch.folded.sum())} faces fold over inside the decal (shown black)")
     defects = core.describe_defects(entry.mesh.defects)
@@ -443,7 +458,10 @@ def move(obj, index: int, direction: str) -> int:
 
 
 def reapply(obj) -> list:
-    """Recompute every decal at its anchor, in stacking order (after the mesh was edited)."""
+    """Recompute every decal at its anchor, in stacking order (after the mesh was edited).
+    Each goes where a new decal would: a mesh-decal object made for want of room
+    goes back into the first layer where it now overlaps nothing (its object is
+    removed); one extracted on request stays an object. The list order stays."""
     reports = []
     with object_mode(obj):
         wm = world_mesh(obj)
@@ -456,7 +474,7 @@ def reapply(obj) -> list:
         for name in addon_layers(mesh):  # every shared layer is made again, in stacking order
             mesh.uv_layers.remove(mesh.uv_layers[name])
         occupied = {}
-        for decal in obj.dgpc.decals:  # mesh-decal objects stay objects
+        for decal in obj.dgpc.decals:
             reports.append(place(obj, decal, wm, occupied_by_layer=occupied))
     finish(obj)
     return reports
@@ -476,9 +494,9 @@ def extract(obj, index: int) -> Report:
     return report
 
 
-def stamp(obj, decal_settings: dict, where: dict, make_active: bool = False, edit=None):
+def stamp(obj, decal_settings: dict, where: dict, make_active: bool = False, edit=None, strict_up: bool = False):
     """A new decal (or `edit`, an existing record, moved) at `where` ({'point': world}
-    or {'vertex': k}). Returns (decal, report)."""
+    or {'vertex': k}). Returns (decal, report). `strict_up`: see place()."""
     with object_mode(obj):
         wm = world_mesh(obj)
         entry = wm.entry(with_colors=bool(decal_settings.get("write_colors")))
@@ -506,7 +524,8 @@ def stamp(obj, decal_settings: dict, where: dict, make_active: bool = False, edi
             elif created:
                 decal.user_layer = False
             moved = (lambda: unplace(obj, old, wm, keep_user_layer=True)) if old is not None else None
-            report = place(obj, decal, wm, source=source, make_active=make_active, before_write=moved)
+            report = place(obj, decal, wm, source=source, make_active=make_active, before_write=moved,
+                           strict_up=strict_up)
         except Exception:
             if created:
                 obj.dgpc.decals.remove(len(obj.dgpc.decals) - 1)

@@ -29,6 +29,8 @@ def _image_changed(self, context):
     from . import decal_material
 
     if self.kind == "LAYER":
+        if not self.uv_layer:  # a record being made (the stamp chains it once placed; a refused one, never)
+            return
         obj = self.id_data  # the stack's object: a decal that gets (or loses) its image joins (or leaves) the chain
         if isinstance(obj, bpy.types.Object) and obj.type == "MESH":
             decal_material.restack(obj, obj.dgpc.decals)
@@ -76,6 +78,13 @@ class DGPC_Decal(ChannelProperties, bpy.types.PropertyGroup):
     uv_layer: StringProperty(name="UV Layer")
     tile: IntProperty(name="Tile", default=0, min=0, description="UV tile of the decal in a shared layer (u offset)")
     decal_object: PointerProperty(name="Decal Object", type=bpy.types.Object)
+    # Why a decal of kind 'OBJECT' is one: re-apply moves a decal that only lacked room
+    # back into a layer once one has room, and keeps one extracted on request. (Files
+    # from before this field read 'EXTRACTED': kept, as they were.)
+    object_reason: EnumProperty(name="Why an Object", default="EXTRACTED", items=[
+        ("EXTRACTED", "Extracted", "Extracted as an object on request: stays one"),
+        ("NO_ROOM", "No Room", "Every UV layer the add-on may make had something where it goes: "
+                               "back into a layer on re-apply when one has room")])
     # How the decal was made, for re-application.
     user_layer: BoolProperty(name="Named Layer", default=False,
                              description="The layer was named by the caller (one decal, the script contract)")

@@ -145,23 +145,52 @@ def test_removing_the_last_decal_gives_the_bsdf_its_own_links_back(scene):
     assert stamp(size=0.5, image="Red") == {"FINISHED"}
     assert bsdf.inputs["Roughness"].links[0].from_node.name.startswith("DGPC Decal ")
     assert bpy.ops.dgpc.remove_decal(index=0) == {"FINISHED"}
-    # Colour decals only: the Mix Shader chain of issue 10, the BSDF's own inputs back.
-    assert bsdf.inputs["Roughness"].links[0].from_node == value
+    # A colour decal left: it passes the BSDF's own roughness source through its group.
+    top = bsdf.inputs["Roughness"].links[0].from_node
+    assert top.name.startswith("DGPC Decal ") and top.inputs["Roughness"].links[0].from_node.name == "DGPC Base Roughness"
     output = next(n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
-    assert output.inputs["Surface"].links[0].from_node.name.startswith("DGPC Decal ")
+    assert output.inputs["Surface"].links[0].from_node == bsdf
     assert bpy.ops.dgpc.remove_decal(index=0) == {"FINISHED"}
     assert bsdf.inputs["Roughness"].links[0].from_node == value
     assert not bsdf.inputs["Base Color"].is_linked and not bsdf.inputs["Normal"].is_linked
     assert not any(n.name.startswith("DGPC") for n in mat.node_tree.nodes)
 
 
+def test_colour_decals_on_a_principled_material_mix_into_its_base_color(scene):
+    obj = grid_object(n=8, h=0.25, name="Asset")
+    planar_uv(obj)
+    mat = base_material(obj)
+    bsdf = principled(mat)
+    from dgpc_decal import bl_compat
+
+    emission = bsdf.inputs[bl_compat.PRINCIPLED_EMISSION]
+    emission.default_value = (0.2, 0.4, 0.6, 1.0)
+    bsdf.inputs["Emission Strength"].default_value = 0.0
+    solid_image("Red", (1, 0, 0, 1))
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=1.0, image="Red") == {"FINISHED"}  # colour only
+    # The material's own values stay as they were (no decal emits).
+    assert tuple(emission.default_value) == pytest.approx((0.2, 0.4, 0.6, 1.0))
+    assert bsdf.inputs["Emission Strength"].default_value == 0.0
+    decal = obj.dgpc.decals[0]
+    group_node = mat.node_tree.nodes["DGPC Decal " + decal.uid]
+    bsdf = principled(mat)
+    assert bsdf.inputs["Base Color"].links[0].from_node == group_node
+    assert not group_node.inputs[0].is_linked  # no Mix Shader over the material's shader
+    output = next(n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    assert output.inputs["Surface"].links[0].from_node == bsdf
+    mix = group_node.node_tree.nodes["DGPC Ch Color Mix"]
+    assert mix.inputs[0].links[0].from_node.name == "Opacity"  # by the decal's alpha x opacity
+    assert channels_warnings(obj) == []
+
+
+def channels_warnings(obj):
+    from dgpc_decal import channels
+
+    return channels.material_warnings(obj)
+
+
 # === Bake
-
-# Debian's Blender 3.4.1 runs Cycles' bake and writes nothing (a plain emission plane bakes
-# black): the bake refuses there (test_bake_on_a_blender_that_bakes_nothing_is_refused).
-BAKES = bpy.app.version >= (4, 0, 0)
-needs_bake = pytest.mark.skipif(not BAKES, reason="Debian's Blender 3.4.1 Cycles bakes nothing")
-
 
 def bake(tmp_path, **kwargs):
     kwargs.setdefault("size", 32)
@@ -170,12 +199,11 @@ def bake(tmp_path, **kwargs):
     return bpy.ops.dgpc.bake_decals("EXEC_DEFAULT", **kwargs)
 
 
-@needs_bake
 def test_bake_puts_each_channel_on_the_assets_uvs(scene, tmp_path):
     solid_image("Tilted", encoded(TILTED), data=True)
     obj, mat = channel_decal(scene, normal_image="Tilted", use_roughness=True, roughness=0.2, use_metallic=True,
                              metallic=1.0, use_emission=True, emission_color=(0, 0, 1))
-    assert bake(tmp_path) == {"FINISHED"}
+    assert bake(tmp_path, samples=1) == {"FINISHED"}
     baked = obj.material_slots[0].material
     assert baked != mat and baked.name == "Asset Baked" and mat.use_fake_user  # the original is kept
     nodes = baked.node_tree.nodes
@@ -206,7 +234,82 @@ def test_bake_puts_each_channel_on_the_assets_uvs(scene, tmp_path):
     assert obj.data.uv_layers["UVMap"].active_render
 
 
-@needs_bake
+def _bake_pixels(obj, tmp_path, name, **kwargs):
+    from dgpc_decal import bake as bake_module
+
+    for slot, mat in zip(obj.material_slots, kwargs.pop("materials")):
+        slot.material = mat
+    result = bake_module.bake_decals(obj, uv_map="UVMap", size=33, margin=0, folder=str(tmp_path / name),
+                                     channels={"COLOR"}, **kwargs)
+    image = result["material"].node_tree.nodes["Baked color"].image
+    px = np.empty(33 * 33 * 4, dtype=np.float32)
+    image.pixels.foreach_get(px)
+    return px.reshape(33, 33, 4)[:, :, :3]
+
+
+def test_bake_samples_one_takes_texel_centres_and_more_average_over_the_texel(scene, tmp_path):
+    obj, mat = channel_decal(scene)  # the decal's edge at u = 0.25: texel 8.25 of 33, inside texel 8
+    scene.cycles.samples = 77
+    one = _bake_pixels(obj, tmp_path, "a", samples=1, materials=[mat])
+    assert scene.cycles.samples == 77  # the scene's own setting comes back
+    scene.cycles.seed = 5
+    again = _bake_pixels(obj, tmp_path, "b", samples=1, materials=[mat])
+    np.testing.assert_array_equal(one, again)  # no jitter: the same texels whatever the seed
+    many = _bake_pixels(obj, tmp_path, "c", samples=64, materials=[mat])
+    differ = np.abs(many - one).max(axis=-1) > 4 / 255
+    assert differ.any()  # the edge texels average over the texel
+    assert not differ[12:21, 12:21].any() and not differ[:4, :4].any()  # inside and outside the decal: exact
+    with pytest.raises(ValueError, match="samples must be >= 1"):
+        _bake_pixels(obj, tmp_path, "d", samples=0, materials=[mat])
+
+
+def test_bake_takes_mesh_decal_objects_over_the_layer_decals(scene, tmp_path):
+    obj, mat = channel_decal(scene)  # red, a layer decal over [0.5, 1.5]^2
+    solid_image("Blue", (0, 0, 1, 1))
+    solid_image("Flat", encoded((0, 0, 1)), data=True)
+    scene.cursor.location = (1.25, 1.25, 0.0)  # over [1, 1.5]^2: UVs [0.5, 0.75]^2
+    assert stamp(size=0.5, image="Blue", use_roughness=True, roughness=0.3) == {"FINISHED"}
+    scene.cursor.location = (0.5, 1.5, 0.0)  # a tilted normal over [0.25, 0.75] x [1.25, 1.75]
+    assert stamp(size=0.5, image="Blue", normal_image="Flat") == {"FINISHED"}
+    tilted = solid_image("Tilted", encoded(TILTED), data=True)
+    obj.dgpc.decals[2].normal_image = tilted
+    for index in (1, 2):
+        assert bpy.ops.dgpc.extract_decal("EXEC_DEFAULT", index=index) == {"FINISHED"}
+    assert [d.kind for d in obj.dgpc.decals] == ["LAYER", "OBJECT", "OBJECT"]
+    result_ok = bake(tmp_path, channels={"COLOR", "NORMAL", "ROUGHNESS"})
+    assert result_ok == {"FINISHED"}
+    nodes = obj.material_slots[0].material.node_tree.nodes
+    colour, normal, rough = (nodes[f"Baked {c}"].image for c in ("color", "normal", "roughness"))
+    np.testing.assert_allclose(texel(colour, 0.625, 0.625)[:3], (0, 0, 1), atol=2 / 255)  # the object's centre
+    np.testing.assert_allclose(texel(colour, 0.375, 0.375)[:3], (1, 0, 0), atol=2 / 255)  # the layer decal
+    np.testing.assert_allclose(texel(colour, *AWAY_UV)[:3], (0, 1, 0), atol=2 / 255)
+    assert texel(rough, 0.625, 0.625)[0] == pytest.approx(0.3, abs=2 / 255)
+    assert texel(rough, 0.375, 0.375)[0] == pytest.approx(0.8, abs=2 / 255)
+    np.testing.assert_allclose(texel(normal, 0.25, 0.75)[:3], encoded(TILTED)[:3], atol=4 / 255)
+    np.testing.assert_allclose(texel(normal, 0.625, 0.625)[:3], (0.5, 0.5, 1.0), atol=4 / 255)
+    # The decal objects and their materials are as they were.
+    for d in obj.dgpc.decals[1:]:
+        assert d.decal_object.data.materials[0].name.startswith("DGPC ")
+    assert not any(i.name.startswith("DGPC bake") for i in bpy.data.images)
+
+
+def test_a_mesh_decal_object_at_an_islands_edge_reaches_into_the_margin(scene, tmp_path):
+    obj = grid_object(n=8, h=0.25, name="Asset")
+    planar_uv(obj, scale=0.375)  # the plane on [0, 0.75]^2: beyond that, the margin
+    base_material(obj)
+    solid_image("Blue", (0, 0, 1, 1))
+    scene.cursor.location = (1.75, 1.0, 0.0)  # over the plane's edge x = 2 (u = 0.75)
+    assert stamp(size=1.0, image="Blue") == {"FINISHED"}
+    assert bpy.ops.dgpc.extract_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
+    assert bake(tmp_path, channels={"COLOR"}, margin=4) == {"FINISHED"}
+    colour = obj.material_slots[0].material.node_tree.nodes["Baked color"].image
+    v = 1.0 * 0.375  # the decal's middle row
+    np.testing.assert_allclose(texel(colour, 0.74, v)[:3], (0, 0, 1), atol=2 / 255)  # on the island
+    np.testing.assert_allclose(texel(colour, 0.78, v)[:3], (0, 0, 1), atol=2 / 255)  # in the margin beside it
+    np.testing.assert_allclose(texel(colour, 0.78, 0.1)[:3], (0, 1, 0), atol=2 / 255)  # the margin elsewhere
+    assert texel(colour, 0.95, v)[3] == pytest.approx(1.0) and np.allclose(texel(colour, 0.95, v)[:3], 0.0)
+
+
 def test_bake_never_overwrites_the_users_files_and_can_drop_the_decal_layers(scene, tmp_path):
     obj, mat = channel_decal(scene)
     mine = tmp_path / "Asset_color.png"
@@ -247,7 +350,22 @@ def test_bake_refuses_a_uv_map_that_stacks_faces_under_a_decal(scene, tmp_path):
         bake_module.bake_decals(obj, uv_map="DGPC Decals 1", size=16, folder=str(tmp_path))
 
 
-@needs_bake
+def test_bake_refuses_a_uv_map_that_stacks_faces_under_a_mesh_decal_object(scene, tmp_path):
+    from dgpc_decal import bake as bake_module
+
+    obj, mat = channel_decal(scene)
+    assert bpy.ops.dgpc.extract_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
+    layer = obj.data.uv_layers["UVMap"]
+    # Stack the faces of the last column (x > 1.75, y < 0.75), far from the decal, on the decal's middle.
+    for poly in obj.data.polygons:
+        if poly.center.x > 1.75 and poly.center.y < 0.75:
+            for li in poly.loop_indices:
+                co = obj.data.vertices[obj.data.loops[li].vertex_index].co
+                layer.data[li].uv = ((co.x - 1.75) * 0.5 + 0.45, co.y * 0.5 + 0.45)
+    with pytest.raises(ValueError, match="maps faces under a decal onto texels of other faces"):
+        bake_module.bake_decals(obj, uv_map="UVMap", size=16, folder=str(tmp_path), channels={"COLOR"})
+
+
 def test_bake_warns_about_stacked_faces_away_from_the_decals(scene, tmp_path):
     from dgpc_decal import bake as bake_module
 
@@ -263,12 +381,50 @@ def test_bake_warns_about_stacked_faces_away_from_the_decals(scene, tmp_path):
     assert any("6 faces away from the decals" in w for w in result["warnings"]), result["warnings"]
 
 
-@pytest.mark.skipif(BAKES, reason="this Blender bakes")
-def test_bake_on_a_blender_that_bakes_nothing_is_refused(scene, tmp_path):
-    obj, mat = channel_decal(scene)
-    with pytest.raises(RuntimeError, match="Cycles baked nothing"):
-        bake(tmp_path, channels={"COLOR"})
-    assert obj.material_slots[0].material == mat and os.listdir(tmp_path) == []
+def normal_only_plane(scene):
+    obj = grid_object(n=8, h=0.25, name="Asset")
+    planar_uv(obj)
+    mat = base_material(obj)
+    solid_image("Tilted", encoded(TILTED), data=True)
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    return obj, mat
+
+
+def assert_normal_only_bake(obj, mat):
+    baked = obj.material_slots[0].material
+    assert baked != mat
+    nodes = baked.node_tree.nodes
+    colour, normal = nodes["Baked color"].image, nodes["Baked normal"].image
+    for uv in (CENTRE_UV, AWAY_UV):  # the colour is untouched under the decal
+        np.testing.assert_allclose(texel(colour, *uv)[:3], (0, 1, 0), atol=2 / 255)
+    np.testing.assert_allclose(texel(normal, *CENTRE_UV)[:3], encoded(TILTED)[:3], atol=4 / 255)
+    np.testing.assert_allclose(texel(normal, *AWAY_UV)[:3], (0.5, 0.5, 1.0), atol=4 / 255)
+
+
+def test_a_normal_only_decal_from_the_operator_keeps_the_colour_and_bakes_the_normal(scene, tmp_path):
+    obj, mat = normal_only_plane(scene)
+    assert stamp(size=1.0, normal_image="Tilted") == {"FINISHED"}
+    decal = obj.dgpc.decals[0]
+    assert decal.image is None and decal.normal_image.name == "Tilted"
+    group_node = mat.node_tree.nodes["DGPC Decal " + decal.uid]
+    bsdf = principled(mat)
+    assert bsdf.inputs["Normal"].links[0].from_node == group_node
+    inner = group_node.node_tree.nodes
+    # Its mask is the normal map's alpha; the colour passes through.
+    assert inner["Opacity"].inputs[0].links[0].from_node == inner["DGPC Ch Normal"]
+    assert "DGPC Ch Color Mix" not in inner
+    assert bake(tmp_path, channels={"COLOR", "NORMAL"}) == {"FINISHED"}
+    assert_normal_only_bake(obj, mat)
+
+
+def test_a_normal_map_given_in_the_panel_to_an_image_less_decal_makes_it_normal_only(scene, tmp_path):
+    obj, mat = normal_only_plane(scene)
+    assert stamp(size=1.0) == {"FINISHED"}  # no image: UVs only, nothing in the material
+    assert not any(n.name.startswith("DGPC Decal ") for n in mat.node_tree.nodes)
+    obj.dgpc.decals[0].normal_image = bpy.data.images["Tilted"]  # as the Channels panel's Normal Map field does
+    assert principled(mat).inputs["Normal"].links[0].from_node.name.startswith("DGPC Decal ")
+    assert bake(tmp_path, channels={"COLOR", "NORMAL"}) == {"FINISHED"}
+    assert_normal_only_bake(obj, mat)
 
 
 # === The batch script: stamp, bake, export, read back
@@ -296,6 +452,14 @@ def uv_at(obj, uv_name, origin, direction):
     raise AssertionError("the hit point is in none of the face's triangles")
 
 
+def import_glb(path):
+    """Blender's bundled glTF importer. Debian's Blender 3.4.1 ships an importer that still
+    uses `np.bool`, which Debian's NumPy (1.24+) no longer has: give it the builtin back."""
+    if not hasattr(np, "bool"):
+        np.bool = bool
+    assert bpy.ops.import_scene.gltf(filepath=str(path)) == {"FINISHED"}
+
+
 def write_png(path, rgba, data=False):  # noqa: D103
     image = solid_image(os.path.basename(path), rgba, data=data)
     image.filepath_raw = path
@@ -309,7 +473,6 @@ CHEEK = ((0.45, -3.0, -0.1), (0.0, 1.0, 0.0))
 BACK = ((0.0, 3.0, 0.2), (0.0, -1.0, 0.0))
 
 
-@needs_bake
 def test_a_job_stamps_two_decals_on_suzanne_bakes_and_exports_a_glb_that_shows_them(scene, tmp_path):
     import json
     import sys
@@ -348,7 +511,7 @@ def test_a_job_stamps_two_decals_on_suzanne_bakes_and_exports_a_glb_that_shows_t
 
     # Read the .glb back with Blender's importer, in an empty scene.
     bpy.ops.wm.read_factory_settings(use_empty=True)
-    bpy.ops.import_scene.gltf(filepath=str(tmp_path / "suzanne.glb"))
+    import_glb(tmp_path / "suzanne.glb")
     imported = next(o for o in bpy.context.scene.objects if o.type == "MESH")
     mat = imported.material_slots[0].material
     bsdf = principled(mat)
@@ -391,7 +554,6 @@ def test_command_line_bake_options_are_checked(scene, capsys):
         assert message in capsys.readouterr().err
 
 
-@needs_bake
 def test_command_line_stamps_with_channels_bakes_and_exports(scene, tmp_path):
     stamp_decal = _stamp_decal_module()
     obj = grid_object(n=8, h=0.25, name="Grid")
@@ -410,17 +572,29 @@ def test_command_line_stamps_with_channels_bakes_and_exports(scene, tmp_path):
     assert texel(image, *AWAY_UV)[0] == pytest.approx(0.0, abs=2 / 255)
 
 
+def test_command_line_stamps_a_normal_only_decal_and_bakes_it(scene, tmp_path):
+    stamp_decal = _stamp_decal_module()
+    obj = grid_object(n=8, h=0.25, name="Grid")
+    planar_uv(obj)
+    mat = base_material(obj)
+    tilted = write_png(str(tmp_path / "tilted.png"), encoded(TILTED), data=True)
+    stamp_decal.main(["--object", "Grid", "--point", "1", "1", "0", "--size", "1", "--normal", tilted, "--bake",
+                      "--bake-size", "32", "--bake-dir", str(tmp_path / "baked")])
+    assert obj.dgpc.decals[0].image is None
+    assert_normal_only_bake(obj, mat)
+
+
 def test_a_channel_edited_on_the_record_updates_the_material(scene):
-    obj, mat = channel_decal(scene)  # colour only: the Mix Shader chain
+    obj, mat = channel_decal(scene)  # colour only: its roughness passes the material's through
     bsdf = principled(mat)
-    assert not bsdf.inputs["Roughness"].is_linked
     decal = obj.dgpc.decals[0]
-    decal.use_roughness = True  # as the panel's checkbox does
     group_node = mat.node_tree.nodes["DGPC Decal " + decal.uid]
+    assert "DGPC Ch Roughness Mix" not in group_node.node_tree.nodes
+    assert group_node.inputs["Roughness"].default_value == pytest.approx(0.8)  # the material's own value
+    decal.use_roughness = True  # as the panel's checkbox does
     assert bsdf.inputs["Roughness"].links[0].from_node == group_node
     assert "DGPC Ch Roughness Mix" in group_node.node_tree.nodes
     decal.use_roughness = False
-    assert not bsdf.inputs["Roughness"].is_linked
     assert "DGPC Ch Roughness Mix" not in group_node.node_tree.nodes
 
 
@@ -521,6 +695,24 @@ def test_a_normal_map_decal_renders_like_the_image_through_an_aligned_plain_uv_m
     assert np.abs(decal[outside] - plain[outside]).max() <= 2 / 255
 
 
+def test_a_colour_decal_renders_its_colour_inside_and_the_plain_material_outside(scene, tmp_path):
+    obj, mat = _plane_scene()
+    plain = _render(str(tmp_path / "plain.png"))
+    obj, mat = _plane_scene()
+    principled(mat).inputs["Base Color"].default_value = (1.0, 0.0, 0.0, 1.0)
+    red_plane = _render(str(tmp_path / "red.png"))
+    obj, mat = _plane_scene()
+    solid_image("Red", (1, 0, 0, 1))
+    bpy.context.scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=1.0, image="Red") == {"FINISHED"}
+    decal = _render(str(tmp_path / "decal.png"))
+    inside = (slice(10, 21), slice(10, 21))  # clear of the decal's edge, which its image's filter softens
+    assert np.abs(decal[inside] - red_plane[inside]).max() <= 2 / 255  # the image's colour, lit as the plane
+    outside = np.ones((32, 32), dtype=bool)
+    outside[6:26, 6:26] = False  # two pixels from the edge: the pixel filter spreads a red edge that far
+    assert np.abs(decal[outside] - plain[outside]).max() <= 2 / 255
+
+
 def test_a_mesh_decal_object_takes_the_channels_on_its_own_uvs(scene):
     solid_image("Flat", encoded((0, 0, 1)), data=True)
     obj, mat = channel_decal(scene, normal_image="Flat", use_roughness=True, roughness=0.2, use_metallic=True,
@@ -540,7 +732,6 @@ def test_a_mesh_decal_object_takes_the_channels_on_its_own_uvs(scene):
     assert bsdf.inputs["Roughness"].default_value == pytest.approx(0.6)
 
 
-@needs_bake
 def test_the_reimported_glb_renders_like_the_live_stack(scene, tmp_path):
     obj, mat = _plane_scene()
     planar_uv(obj)
@@ -551,11 +742,13 @@ def test_the_reimported_glb_renders_like_the_live_stack(scene, tmp_path):
     live = _render(str(tmp_path / "live.png"), samples=128)  # another object: another noise, kept small
     assert bake(tmp_path, size=128) == {"FINISHED"}
     glb = str(tmp_path / "plane.glb")
-    bpy.ops.export_scene.gltf(filepath=glb, export_format="GLB", use_selection=True)
+    from dgpc_decal import bake as bake_module
+
+    bpy.ops.export_scene.gltf(filepath=glb, export_format="GLB", use_selection=True, **bake_module.gltf_options())
     _plane_scene()
     plane = bpy.data.objects["Plane"]
     bpy.data.objects.remove(plane)  # the stage only: the plane comes from the .glb
-    bpy.ops.import_scene.gltf(filepath=glb)
+    import_glb(glb)
     again = _render(str(tmp_path / "again.png"), samples=128)
     assert np.abs(live - again).mean() <= 2 / 255
     assert np.abs(live[12:20, 12:20] - again[12:20, 12:20]).mean() <= 2 / 255  # the decal's middle
