@@ -16,7 +16,8 @@ add_library(dgpc STATIC
 )
 target_include_directories(dgpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(dgpc PUBLIC cxx_std_17)
-target_link_libraries(dgpc PUBLIC glm::glm)
+find_package(Threads REQUIRED)  # Mesh builds large meshes on two threads (std::thread)
+target_link_libraries(dgpc PUBLIC glm::glm Threads::Threads)
 set_target_properties(dgpc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # No errno from sqrt: lets the compiler emit a bare sqrtsd in the inner loop.
 target_compile_options(dgpc PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
