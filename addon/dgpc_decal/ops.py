@@ -81,13 +81,14 @@ class DGPC_OT_stamp_decal(ChannelOperatorProperties, StampProperties, bpy.types.
             up = stamping.view_up(context)
             # The view's up, kept in object space (zero: the default up at the base point).
             up_local = tuple(obj.matrix_world.to_3x3().inverted_safe() @ Vector(up)) if up else (0.0, 0.0, 0.0)
-            aspect = decal_logic.image_aspect(*image.size) if image is not None else 1.0
-            settings = dict(size=self.size, rotation=self.rotation, up=up_local, margin=self.margin, eps=self.eps,
-                            write_colors=self.write_colors, opacity=self.opacity, aspect=aspect, image=image,
-                            uv_layer=self.uv_layer, name=self.name)
             from . import channels
 
+            settings = dict(size=self.size, rotation=self.rotation, up=up_local, margin=self.margin, eps=self.eps,
+                            write_colors=self.write_colors, opacity=self.opacity, image=image,
+                            uv_layer=self.uv_layer, name=self.name)
             settings.update(channels.operator_settings(self))
+            shape = image or settings.get("normal_image")  # a normal-only decal takes its map's shape
+            settings["aspect"] = decal_logic.image_aspect(*shape.size) if shape is not None else 1.0
             decal, report = stack.stamp(obj, settings, where, make_active=self.make_active)
         except (ValueError, ImportError) as error:
             self.report({"ERROR"}, str(error))

@@ -417,6 +417,13 @@ def test_a_normal_only_decal_from_the_operator_keeps_the_colour_and_bakes_the_no
     assert_normal_only_bake(obj, mat)
 
 
+def test_a_normal_only_decal_from_the_operator_takes_its_maps_shape(scene):
+    obj, _ = normal_only_plane(scene)
+    solid_image("Wide normal", encoded(TILTED), width=8, height=4, data=True)
+    assert stamp(size=1.0, normal_image="Wide normal") == {"FINISHED"}
+    assert obj.dgpc.decals[0].aspect == pytest.approx(2.0)  # the long side is the size, as for a colour image
+
+
 def test_a_normal_map_given_in_the_panel_to_an_image_less_decal_makes_it_normal_only(scene, tmp_path):
     obj, mat = normal_only_plane(scene)
     assert stamp(size=1.0) == {"FINISHED"}  # no image: UVs only, nothing in the material
