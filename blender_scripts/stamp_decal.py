@@ -44,6 +44,21 @@ _addon_path.install()
 
 import bpy  # noqa: E402
 
+
+def enable_addon():
+    """Registers the add-on (the decal stack's records, its channels and the bake) unless it
+    is already: a plain `blender -b --factory-startup` has it on sys.path only. Before any of
+    its modules is imported (addon_utils would reload the package, and say so)."""
+    if not hasattr(bpy.types.Object, "dgpc"):
+        import addon_utils
+
+        addon_utils.enable("dgpc_decal", default_set=False)
+        if not hasattr(bpy.types.Object, "dgpc"):
+            raise RuntimeError("the dgpc_decal add-on could not be registered")
+
+
+enable_addon()
+
 from dgpc_decal import core, material, stamping  # noqa: E402
 
 SCRIPT = os.path.abspath(__file__)
@@ -150,7 +165,7 @@ def stamp_decals(job: joblib.Job) -> list:
     if job.bake:
         bake_job(obj, job)
     if job.export:
-        export_gltf(obj, os.path.abspath(job.export))
+        export_gltf(obj, os.path.abspath(job.export), baked=job.bake)
     if job.output:
         bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(job.output))
     if job.render:
@@ -246,8 +261,9 @@ def bake_job(obj, job: joblib.Job):
         print(f"stamp_decal: warning: bake: {warning}", file=sys.stderr)
 
 
-def export_gltf(obj, path: str):
-    """The object alone, with Blender's bundled glTF exporter."""
+def export_gltf(obj, path: str, baked: bool = False):
+    """The object alone, with Blender's bundled glTF exporter; after a bake, without the
+    decals' UV layers (the baked material reads the asset's own UV map only)."""
     import addon_utils
 
     from dgpc_decal import bake
@@ -262,7 +278,11 @@ def export_gltf(obj, path: str):
     obj.select_set(True)
     bpy.context.view_layer.objects.active = obj
     fmt = "GLB" if path.lower().endswith(".glb") else "GLTF_SEPARATE"
-    bpy.ops.export_scene.gltf(filepath=path, export_format=fmt, use_selection=True, **bake.gltf_options())
+    if baked:
+        with bake.export_without_decal_layers(obj):
+            bpy.ops.export_scene.gltf(filepath=path, export_format=fmt, use_selection=True, **bake.gltf_options())
+    else:
+        bpy.ops.export_scene.gltf(filepath=path, export_format=fmt, use_selection=True, **bake.gltf_options())
     print(f"stamp_decal: exported {obj.name} to {path}", flush=True)
 
 

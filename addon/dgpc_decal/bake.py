@@ -364,6 +364,38 @@ def _bake_object_decal(obj, decal, channel, uv_name, size, made, masks):
 
 # === The bake
 
+LIVE_KEY = "dgpc_live_material"  # on a baked copy: the live-stack material it was baked from
+
+
+def live_material(mat):
+    """The material whose decal stack a baked copy was made from; any other material itself.
+    A second bake bakes the live stack again (with its edits), not the baked textures."""
+    source = mat.get(LIVE_KEY) if mat is not None else None
+    return source if isinstance(source, bpy.types.Material) else mat
+
+
+def _emits(image) -> bool:
+    """Whether a baked emission image has any light in it."""
+    return bool(image is not None and (_pixels(image)[:, :3] > 0).any())
+
+
+def _drop_previous_bake(previous, originals, ours):
+    """The baked copies a re-bake replaced (no user left: in the slots before this bake, or
+    put aside when the stack was edited) go, with their images of the files that bake wrote
+    (which the new bake has written over)."""
+    ours = {os.path.normpath(p) for p in ours}
+    live = {m for m in originals if m is not None}
+    stale = [m for m in previous if m is not None] + [m for m in bpy.data.materials if live_material(m) in live]
+    for mat in dict.fromkeys(stale):
+        if mat in live or live_material(mat) is mat or mat.users > 0:
+            continue
+        images = [n.image for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeTexImage" and n.image is not None] \
+            if mat.node_tree is not None else []
+        bpy.data.materials.remove(mat)
+        for image in dict.fromkeys(images):
+            if image.users == 0 and os.path.normpath(bpy.path.abspath(image.filepath)) in ours:
+                bpy.data.images.remove(image)
+
 
 def _new_image(name, size, channel):
     image = bpy.data.images.new(name, size, size, alpha=False, float_buffer=False)
@@ -386,10 +418,14 @@ def _folder(folder: str) -> str:
 def baked_material(obj, originals, uv_name, images):
     """A copy of the object's (first) material, rewired to the baked images through the
     target UV map: Principled BSDF inputs as the glTF exporter reads them (roughness from
-    G and metallic from B of their images, so it packs them into one texture)."""
+    G and metallic from B of their images, so it packs them into one texture). An emission
+    image that is black everywhere is left out (Cycles would sample the object as a light, and
+    the glTF would carry an emissive texture)."""
     first = next((m for m in originals if m is not None), None)
     mat = first.copy() if first is not None else bpy.data.materials.new(f"{obj.name} Baked")
     mat.name = f"{first.name if first else obj.name} Baked"
+    if first is not None:
+        mat[LIVE_KEY] = first
     bl_compat.ensure_node_tree(mat)
     tree = mat.node_tree
     for node in list(tree.nodes):
@@ -405,8 +441,8 @@ def baked_material(obj, originals, uv_name, images):
     y = 300
     for channel in bake_logic.CHANNELS:
         image = images.get(channel)
-        if image is None:
-            continue
+        if image is None or channel == "EMISSION" and not _emits(image):
+            continue  # a black emission is saved, not wired: renderers and engines would take a light
         tex = tree.nodes.new("ShaderNodeTexImage")
         tex.name = tex.label = f"Baked {bake_logic.SUFFIX[channel]}"
         tex.image = image
@@ -480,7 +516,8 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
     path = _folder(folder)
     if not obj.material_slots:
         obj.data.materials.append(bpy.data.materials.new(f"{obj.name} Base"))
-    originals = [slot.material for slot in obj.material_slots]
+    previous = [slot.material for slot in obj.material_slots]  # a baked copy, after an earlier bake
+    originals = [live_material(m) for m in previous]
     scene = bpy.context.scene
     render = scene.render
     saved = dict(engine=render.engine, device=scene.cycles.device if hasattr(scene, "cycles") else None)
@@ -489,8 +526,7 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
                 next((l.name for l in mesh.uv_layers if l.active_render), None))
     selected = [o for o in bpy.context.view_layer.objects if o.select_get()]
     active = bpy.context.view_layer.objects.active
-    previous = obj.get("dgpc_baked_files", [])
-    ours = [bpy.path.abspath(p) for p in previous] if previous else []
+    ours = [bpy.path.abspath(p) for p in obj.get("dgpc_baked_files", [])]
     images, files, made, masks, island = {}, {}, [], {}, None
     start = time.perf_counter()
     try:
@@ -508,6 +544,8 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
             o.select_set(False)
         obj.select_set(True)
         bpy.context.view_layer.objects.active = obj
+        for slot, mat in zip(obj.material_slots, originals):  # the live stack, also after an earlier bake
+            slot.material = mat
         target = mesh.uv_layers[uv_name]
         # Cycles bakes through the active UV map (its uv_layer option is not honoured by every
         # version) with tangents from the render one: both are the target for the bake.
@@ -559,7 +597,7 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
             bpy.data.images.remove(image)
         raise
     finally:
-        for slot, mat in zip(obj.material_slots, originals):
+        for slot, mat in zip(obj.material_slots, previous):
             slot.material = mat
         for block in made:
             if isinstance(block, bpy.types.Material):
@@ -591,8 +629,14 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
             m.use_fake_user = True  # kept in the file, to go back to the live stack
     for slot in obj.material_slots:
         slot.material = mat
+    _drop_previous_bake(previous, originals, ours)
+    mat.name = f"{next((m.name for m in originals if m is not None), obj.name)} Baked"  # the name it had
+    for channel, image in images.items():
+        image.name = bake_logic.image_name(obj.name, channel)
     obj["dgpc_baked_files"] = list(files.values())
     if not keep_decal_layers:
+        if LIVE_KEY in mat:  # no live stack left: a later bake starts from these baked textures
+            del mat[LIVE_KEY]
         _remove_decal_layers(obj)
     return {"material": mat, "images": files, "warnings": warnings, "uv_map": uv_name,
             "seconds": time.perf_counter() - start}
@@ -605,6 +649,46 @@ def gltf_options() -> dict:
     (4.x only writes those a material reads, and the baked material reads none)."""
     props = bpy.ops.export_scene.gltf.get_rna_type().properties
     return {"export_colors": False} if "export_colors" in props else {}
+
+
+def decal_uv_layers(obj) -> list:
+    """The UV layers of the object's layer decals (and the add-on's shared ones): what a baked
+    material no longer reads."""
+    from . import stack
+
+    mesh = obj.data
+    names = {d.uv_layer for d in obj.dgpc.decals if d.kind == "LAYER"} | set(stack.addon_layers(mesh))
+    return [l.name for l in mesh.uv_layers if l.name in names]
+
+
+class export_without_decal_layers:
+    """While in it, the object shows a copy of its mesh (same name) without the decals' UV
+    layers, for an exporter after a bake: the glTF gets the asset's own UV maps only (engines
+    take few), not one TEXCOORD per decal. The object's own mesh is untouched."""
+
+    def __init__(self, obj):
+        self.obj, self.mesh, self.copy = obj, obj.data, None
+
+    def __enter__(self):
+        drop = decal_uv_layers(self.obj)
+        if not drop:
+            return self.obj
+        name = self.mesh.name
+        self.copy = self.mesh.copy()
+        for layer in drop:
+            self.copy.uv_layers.remove(self.copy.uv_layers[layer])
+        self.mesh.name = name + " (dgpc export)"
+        self.copy.name = name
+        self.obj.data = self.copy
+        return self.obj
+
+    def __exit__(self, *exc):
+        if self.copy is not None:
+            name = self.copy.name
+            self.obj.data = self.mesh
+            bpy.data.meshes.remove(self.copy)
+            self.mesh.name = name
+        return False
 
 
 class DGPC_OT_bake_decals(bpy.types.Operator):

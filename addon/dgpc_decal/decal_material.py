@@ -76,7 +76,21 @@ def ensure_group(decal):
     return group
 
 
+def show_live(obj) -> None:
+    """The stack is edited after a bake: slots showing a baked copy get back the live material
+    it was baked from (the stack lives there; a new bake replaces the stale copy)."""
+    from . import bake
+
+    if not isinstance(obj, bpy.types.Object):
+        return
+    for slot in obj.material_slots:
+        live = bake.live_material(slot.material)
+        if live is not slot.material:
+            slot.material = live
+
+
 def update_opacity(decal):
+    show_live(decal.id_data)
     group = bpy.data.node_groups.get(group_name(decal.uid))
     if group is not None:
         group.nodes["Opacity"].inputs[1].default_value = 0.0 if decal.hide else decal.opacity
@@ -114,6 +128,7 @@ def restack(obj, decals) -> None:
     from . import channels
 
     wanted = [d for d in decals if d.kind == "LAYER" and channels.shows(d)]  # no image nor normal: UVs only
+    show_live(obj)
     if not wanted and not any(slot.material and slot.material.node_tree and
                               any(_is_decal_node(n) for n in slot.material.node_tree.nodes)
                               for slot in obj.material_slots):
