@@ -379,7 +379,7 @@ def _emits(image) -> bool:
     return bool(image is not None and (_pixels(image)[:, :3] > 0).any())
 
 
-def _drop_previous_bake(previous, originals, ours):
+def _drop_previous_bake(previous, originals, ours, keep):
     """The baked copies a re-bake replaced (no user left: in the slots before this bake, or
     put aside when the stack was edited) go, with their images of the files that bake wrote
     (which the new bake has written over)."""
@@ -389,12 +389,11 @@ def _drop_previous_bake(previous, originals, ours):
     for mat in dict.fromkeys(stale):
         if mat in live or live_material(mat) is mat or mat.users > 0:
             continue
-        images = [n.image for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeTexImage" and n.image is not None] \
-            if mat.node_tree is not None else []
         bpy.data.materials.remove(mat)
-        for image in dict.fromkeys(images):
-            if image.users == 0 and os.path.normpath(bpy.path.abspath(image.filepath)) in ours:
-                bpy.data.images.remove(image)
+    # Also those no material read (a black emission), once their file is written over.
+    for image in [i for i in bpy.data.images if i.users == 0 and i not in keep]:
+        if image.filepath and os.path.normpath(bpy.path.abspath(image.filepath)) in ours:
+            bpy.data.images.remove(image)
 
 
 def _new_image(name, size, channel):
@@ -629,7 +628,7 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
             m.use_fake_user = True  # kept in the file, to go back to the live stack
     for slot in obj.material_slots:
         slot.material = mat
-    _drop_previous_bake(previous, originals, ours)
+    _drop_previous_bake(previous, originals, ours, set(images.values()))
     mat.name = f"{next((m.name for m in originals if m is not None), obj.name)} Baked"  # the name it had
     for channel, image in images.items():
         image.name = bake_logic.image_name(obj.name, channel)

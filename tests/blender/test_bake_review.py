@@ -137,3 +137,6 @@ def test_a_stack_that_does_not_emit_leaves_the_baked_emission_unwired(scene, tmp
     assert bake(tmp_path) == {"FINISHED"}
     baked = obj.material_slots[0].material
     assert principled(baked).inputs[bl_compat.PRINCIPLED_EMISSION].links[0].from_node.name == "Baked emission"
+    # The first bake's unwired emission image went with the rest of it.
+    assert sorted(i.name for i in bpy.data.images if i.name.startswith("Asset baked")) == [
+        f"Asset baked {c}" for c in ("color", "emission", "metallic", "normal", "roughness")]
