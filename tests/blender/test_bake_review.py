@@ -27,7 +27,7 @@ def test_a_bake_job_runs_from_a_fresh_blender(scene, tmp_path):
     write_png(str(tmp_path / "red.png"), (1, 0, 0, 1))
     write_png(str(tmp_path / "flat.png"), (0.5, 0.5, 1, 1), data=True)
     job = {"file": "asset.blend", "object": "Asset", "point": [1, 1, 0], "size": 1.0, "image": "red.png",
-           "normal": "flat.png", "roughness": 0.2, "bake": True, "bake_size": 16, "export": "asset.glb"}
+           "normal": "flat.png", "roughness": 0.2, "metallic": 1.0, "bake": True, "bake_size": 16, "export": "asset.glb"}
     (tmp_path / "jobs.json").write_text(json.dumps({"jobs": [job]}))
     script = os.path.join(SCRIPTS, "stamp_decal.py")
     if os.path.basename(bpy.app.binary_path or "").startswith("blender"):
@@ -46,6 +46,27 @@ def test_a_bake_job_runs_from_a_fresh_blender(scene, tmp_path):
     (material,) = gltf["materials"]
     assert "emissiveTexture" not in material and "normalTexture" in material
     assert {"baseColorTexture", "metallicRoughnessTexture"} <= set(material["pbrMetallicRoughness"])
+    # One packed texture: G roughness, B metallic (the decal's 0.2 and 1.0 at its centre, the asset's 0.8 and 0).
+    packed = glb_image(tmp_path / "asset.glb", gltf, material["pbrMetallicRoughness"]["metallicRoughnessTexture"])
+    np.testing.assert_allclose(texel(packed, *CENTRE_UV)[1:3], (0.2, 1.0), atol=2 / 255)
+    np.testing.assert_allclose(texel(packed, *AWAY_UV)[1:3], (0.8, 0.0), atol=2 / 255)
+
+
+def glb_image(path, gltf, ref):
+    """The image of a glTF texture reference, from the .glb's binary chunk, as a Blender image."""
+    import struct
+
+    data = open(path, "rb").read()
+    json_length, = struct.unpack_from("<I", data, 12)
+    binary = 20 + json_length + 8  # past the JSON chunk and the binary chunk's header
+    view = gltf["bufferViews"][gltf["images"][gltf["textures"][ref["index"]]["source"]]["bufferView"]]
+    start = binary + view.get("byteOffset", 0)
+    out = os.path.join(os.path.dirname(str(path)), "packed.png")
+    with open(out, "wb") as f:
+        f.write(data[start:start + view["byteLength"]])
+    image = bpy.data.images.load(out)
+    image.colorspace_settings.name = "Non-Color"
+    return image
 
 
 def glb_json(path):
