@@ -91,9 +91,17 @@ def check_uv(obj, uv_name: str, size: int) -> bake_logic.UVCheck:
     from . import stack
 
     under, offsets = decal_faces(obj)
-    uv = stack.read_uv(obj.data, uv_name)
-    check = bake_logic.check_target_uv(uv, offsets, under, size, uv_name)
-    return check
+    mesh = obj.data
+    uv = stack.read_uv(mesh, uv_name)
+    # The faces as Cycles rasterises them: Blender's own triangles (a concave n-gon's fan would
+    # reach over its neighbours, and a stacked decal would be reported where there is none).
+    mesh.calc_loop_triangles()
+    n = len(mesh.loop_triangles)
+    corners = np.empty(3 * n, dtype=np.int32)
+    faces = np.empty(n, dtype=np.int32)
+    mesh.loop_triangles.foreach_get("loops", corners)
+    mesh.loop_triangles.foreach_get("polygon_index", faces)
+    return bake_logic.check_target_uv(uv, offsets, under, size, uv_name, triangles=(corners, faces))
 
 
 # === Emission routing

@@ -59,10 +59,13 @@ def fan_triangles(face_offsets: np.ndarray) -> tuple:
     return np.stack([first, first + k + 1, first + k + 2], axis=1), face_of
 
 
-def texel_claims(uv: np.ndarray, face_offsets: np.ndarray, size: int) -> tuple:
-    """(texel index, face) of every texel centre strictly inside a fan triangle of a face,
-    on a size x size grid over [0, 1]^2 (texels outside the grid are dropped)."""
-    tris, face_of = fan_triangles(face_offsets)
+def texel_claims(uv: np.ndarray, face_offsets: np.ndarray, size: int, triangles=None) -> tuple:
+    """(texel index, face) of every texel centre strictly inside a triangle of a face, on a
+    size x size grid over [0, 1]^2 (texels outside the grid are dropped). triangles: (corner
+    indices T x 3, face of each), the faces' own tessellation (Blender's loop triangles, which
+    the bake rasterises: a concave n-gon's fan would reach outside it); default their fans."""
+    tris, face_of = fan_triangles(face_offsets) if triangles is None else (
+        np.asarray(triangles[0], dtype=np.int64).reshape(-1, 3), np.asarray(triangles[1], dtype=np.int64))
     p = np.asarray(uv, dtype=np.float64)[tris] * size - 0.5  # texel-centre coordinates: centre k at k
     texels, faces = [], []
     lo = np.clip(np.ceil(p.min(axis=1)), 0, size - 1).astype(np.int64)
@@ -87,9 +90,9 @@ def texel_claims(uv: np.ndarray, face_offsets: np.ndarray, size: int) -> tuple:
     return np.concatenate(texels), np.concatenate(faces)
 
 
-def shared_texels(uv, face_offsets, size) -> np.ndarray:
+def shared_texels(uv, face_offsets, size, triangles=None) -> np.ndarray:
     """Pairs (a, b), a < b, of faces that claim a common texel centre (unique rows)."""
-    texels, faces = texel_claims(uv, face_offsets, size)
+    texels, faces = texel_claims(uv, face_offsets, size, triangles)
     pairs = set()
     if len(texels):
         order = np.lexsort((faces, texels))
@@ -103,9 +106,9 @@ def shared_texels(uv, face_offsets, size) -> np.ndarray:
     return np.array(sorted(pairs), dtype=np.int64).reshape(-1, 2)
 
 
-def check_target_uv(uv, face_offsets, decal_faces, size: int, uv_name: str = "UVMap") -> UVCheck:
+def check_target_uv(uv, face_offsets, decal_faces, size: int, uv_name: str = "UVMap", triangles=None) -> UVCheck:
     """Whether UV map `uv` (corners x 2) can take the decals of faces `decal_faces`
-    (a bool mask or indices) at a bake of size x size texels."""
+    (a bool mask or indices) at a bake of size x size texels. triangles: as texel_claims."""
     uv = np.asarray(uv, dtype=np.float64)
     face_offsets = np.asarray(face_offsets, dtype=np.int64)
     n_faces = len(face_offsets) - 1
@@ -121,7 +124,7 @@ def check_target_uv(uv, face_offsets, decal_faces, size: int, uv_name: str = "UV
     if check.outside_faces:
         check.errors.append(f"UV map '{uv_name}' leaves [0, 1] under a decal on faces "
                             f"{_faces_text(check.outside_faces)}: the bake would lose that part of the decal")
-    pairs = shared_texels(uv, face_offsets, max(8, min(int(size), CHECK_MAX_SIZE)))
+    pairs = shared_texels(uv, face_offsets, max(8, min(int(size), CHECK_MAX_SIZE)), triangles)
     if len(pairs):
         hit = under[pairs[:, 0]] | under[pairs[:, 1]]
         decal_pairs = pairs[hit]

@@ -161,3 +161,21 @@ def test_a_stack_that_does_not_emit_leaves_the_baked_emission_unwired(scene, tmp
     # The first bake's unwired emission image went with the rest of it.
     assert sorted(i.name for i in bpy.data.images if i.name.startswith("Asset baked")) == [
         f"Asset baked {c}" for c in ("color", "emission", "metallic", "normal", "roughness")]
+
+
+def test_a_concave_n_gon_beside_its_notch_is_not_taken_for_stacked_uvs(scene, tmp_path):
+    """An L-shaped n-gon and the quad in its notch, a decal over both: the check takes the
+    faces as Blender triangulates them (a fan from the n-gon's first corner would cover the notch)."""
+    from conftest import add_object
+    from test_bake import solid_image, stamp
+
+    obj = add_object("Asset", [(2, 0, 0), (2, 1, 0), (1, 1, 0), (1, 2, 0), (0, 2, 0), (0, 0, 0), (2, 2, 0)],
+                     [(0, 1, 2, 3, 4, 5), (2, 1, 6, 3)])
+    planar_uv(obj)
+    base_material(obj)
+    solid_image("Red", (1, 0, 0, 1))
+    scene.cursor.location = (1.2, 1.2, 0.0)
+    assert stamp(size=1.2, image="Red") == {"FINISHED"}
+    assert bake(tmp_path, channels={"COLOR"}) == {"FINISHED"}
+    image = obj.material_slots[0].material.node_tree.nodes["Baked color"].image
+    np.testing.assert_allclose(texel(image, 0.6, 0.6)[:3], (1, 0, 0), atol=2 / 255)  # in the notch

@@ -126,3 +126,22 @@ def test_channels_are_checked_and_ordered():
         logic.parse_channels(["SPECULAR"])
     with pytest.raises(ValueError, match="no channel"):
         logic.parse_channels([])
+
+
+# An L-shaped hexagon (its corner ring starting where the fan from corner 0 reaches outside it)
+# and the square in its notch: they touch, they do not overlap.
+L_FACE = np.array([(2, 0), (2, 1), (1, 1), (1, 2), (0, 2), (0, 0)]) / 2.0
+NOTCH = np.array([(1, 1), (2, 1), (2, 2), (1, 2)]) / 2.0
+L_TRIANGLES = (np.array([[1, 2, 0], [2, 5, 0], [2, 3, 5], [3, 4, 5], [6, 7, 8], [6, 8, 9]]),
+               np.array([0, 0, 0, 0, 1, 1]))  # a valid tessellation (what Blender's loop triangles give)
+
+
+def test_a_concave_face_is_checked_by_its_own_triangles_not_its_fan():
+    uv, offsets = np.concatenate([L_FACE, NOTCH]), np.array([0, 6, 10])
+    assert logic.check_target_uv(uv, offsets, [0, 1], 64, triangles=L_TRIANGLES).ok
+    texels, faces = logic.texel_claims(uv, offsets, 64, L_TRIANGLES)
+    assert len(np.unique(texels)) == len(texels) and faces[texels == 40 * 64 + 40].tolist() == [1]  # in the notch
+    # The square moved into the L does overlap it: refused, naming the faces.
+    moved = np.concatenate([L_FACE, NOTCH - 0.25])
+    check = logic.check_target_uv(moved, offsets, [1], 64, triangles=L_TRIANGLES)
+    assert not check.ok and check.overlapping_decal_faces == [(1, 0)]
