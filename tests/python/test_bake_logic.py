@@ -140,7 +140,7 @@ def test_a_concave_face_is_checked_by_its_own_triangles_not_its_fan():
     uv, offsets = np.concatenate([L_FACE, NOTCH]), np.array([0, 6, 10])
     assert logic.check_target_uv(uv, offsets, [0, 1], 64, triangles=L_TRIANGLES).ok
     texels, faces = logic.texel_claims(uv, offsets, 64, L_TRIANGLES)
-    assert len(np.unique(texels)) == len(texels) and faces[texels == 40 * 64 + 40].tolist() == [1]  # in the notch
+    assert len(np.unique(texels)) == len(texels) and faces[texels == 50 * 64 + 40].tolist() == [1]  # in the notch
     # The square moved into the L does overlap it: refused, naming the faces.
     moved = np.concatenate([L_FACE, NOTCH - 0.25])
     check = logic.check_target_uv(moved, offsets, [1], 64, triangles=L_TRIANGLES)
