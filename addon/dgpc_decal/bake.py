@@ -477,25 +477,44 @@ def baked_material(obj, originals, uv_name, images):
     return mat
 
 
-def _remove_decal_layers(obj):
+def _remove_decal_layers(obj, originals, baked):
     """After the bake: the layer decals' UVs, attributes, node groups and records go
-    (mesh-decal objects stay: they are separate objects, hide or delete them yourself)."""
-    from . import decal_material, stack
+    (mesh-decal objects stay: they are separate objects, hide or delete them yourself). The
+    kept original materials lose the decals' nodes too (their BSDF gets its own links back),
+    rather than keep group nodes of removed groups; the object shows `baked` afterwards."""
+    from . import decal_material
+
+    for slot, mat in zip(obj.material_slots, originals):
+        slot.material = mat
+    try:
+        uids = _remove_layer_decals(obj)
+        decal_material.restack(obj, obj.dgpc.decals)  # their group nodes go while the groups exist
+        for uid in uids:
+            decal_material.remove_group(uid)
+    finally:
+        for slot in obj.material_slots:
+            slot.material = baked
+
+
+def _remove_layer_decals(obj) -> list:
+    """The layer decals' records, UV layers and attributes go; returns their uids."""
+    from . import stack
 
     decals = obj.dgpc.decals
+    uids = []
     with stack.object_mode(obj):
         for k in range(len(decals) - 1, -1, -1):
             d = decals[k]
             if d.kind != "LAYER":
                 continue
             stack.unplace(obj, d)
-            uid = d.uid
+            uids.append(d.uid)
             decals.remove(k)
-            decal_material.remove_group(uid)
         for name in stack.addon_layers(obj.data):
             obj.data.uv_layers.remove(obj.data.uv_layers[name])
         obj.data.update()
     obj.dgpc.active_index = max(0, min(obj.dgpc.active_index, len(decals) - 1))
+    return uids
 
 
 def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=bake_logic.CHANNELS,
@@ -644,7 +663,7 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
     if not keep_decal_layers:
         if LIVE_KEY in mat:  # no live stack left: a later bake starts from these baked textures
             del mat[LIVE_KEY]
-        _remove_decal_layers(obj)
+        _remove_decal_layers(obj, originals, mat)
     return {"material": mat, "images": files, "warnings": warnings, "uv_map": uv_name,
             "seconds": time.perf_counter() - start}
 

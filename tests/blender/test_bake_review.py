@@ -179,3 +179,17 @@ def test_a_concave_n_gon_beside_its_notch_is_not_taken_for_stacked_uvs(scene, tm
     assert bake(tmp_path, channels={"COLOR"}) == {"FINISHED"}
     image = obj.material_slots[0].material.node_tree.nodes["Baked color"].image
     np.testing.assert_allclose(texel(image, 0.6, 0.6)[:3], (1, 0, 0), atol=2 / 255)  # in the notch
+
+
+def test_dropping_the_decal_layers_gives_the_kept_material_its_own_links_back(scene, tmp_path):
+    """The original material is kept to go back to; without the stack it is the user's own
+    again, not a Principled fed by node groups that are gone."""
+    obj, mat = channel_decal(scene)
+    assert principled(mat).inputs["Base Color"].is_linked  # the decal's group, while it is stacked
+    assert bake(tmp_path, channels={"COLOR"}, keep_decal_layers=False) == {"FINISHED"}
+    assert obj.material_slots[0].material.name == "Asset Baked"
+    assert not [n.name for n in mat.node_tree.nodes if n.name.startswith("DGPC")]
+    bsdf = principled(mat)
+    assert not bsdf.inputs["Base Color"].is_linked
+    assert tuple(bsdf.inputs["Base Color"].default_value) == pytest.approx((0, 1, 0, 1))
+    assert bsdf.outputs[0].links[0].to_node.bl_idname == "ShaderNodeOutputMaterial"
