@@ -47,6 +47,20 @@ _addon_path.install()
 
 import bpy  # noqa: E402
 
+
+def enable_addon():
+    """Registers the add-on (the decal stack's records, its channels and the bake) unless it
+    is already: a plain `blender -b --factory-startup` has it on sys.path only. Before any of
+    its modules is imported (addon_utils would reload the package, and say so); a failure
+    is each job's error (ensure_registered)."""
+    if "dgpc" not in bpy.types.Object.bl_rna.properties:
+        import addon_utils
+
+        addon_utils.enable("dgpc_decal", default_set=False)
+
+
+enable_addon()
+
 from dgpc_decal import material, stamping  # noqa: E402
 
 SCRIPT = os.path.abspath(__file__)
@@ -160,7 +174,7 @@ def stamp_decals(job: joblib.Job) -> list:
     if job.bake:
         bake_job(obj, job)
     if job.export:
-        export_gltf(obj, os.path.abspath(job.export))
+        export_gltf(obj, os.path.abspath(job.export), baked=job.bake)
     if job.output:
         bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(job.output))
     if job.render:
@@ -294,8 +308,9 @@ def bake_job(obj, job: joblib.Job):
         print(f"stamp_decal: warning: bake: {warning}", file=sys.stderr)
 
 
-def export_gltf(obj, path: str):
-    """The object alone, with Blender's bundled glTF exporter."""
+def export_gltf(obj, path: str, baked: bool = False):
+    """The object alone, with Blender's bundled glTF exporter; after a bake, without the
+    decals' UV layers (the baked material reads the asset's own UV map only)."""
     import addon_utils
 
     from dgpc_decal import bake
@@ -310,7 +325,11 @@ def export_gltf(obj, path: str):
     obj.select_set(True)
     bpy.context.view_layer.objects.active = obj
     fmt = "GLB" if path.lower().endswith(".glb") else "GLTF_SEPARATE"
-    bpy.ops.export_scene.gltf(filepath=path, export_format=fmt, use_selection=True, **bake.gltf_options())
+    if baked:
+        with bake.export_without_decal_layers(obj):
+            bpy.ops.export_scene.gltf(filepath=path, export_format=fmt, use_selection=True, **bake.gltf_options())
+    else:
+        bpy.ops.export_scene.gltf(filepath=path, export_format=fmt, use_selection=True, **bake.gltf_options())
     print(f"stamp_decal: exported {obj.name} to {path}", flush=True)
 
 
@@ -327,12 +346,11 @@ def error_text(error) -> str:
 
 
 def ensure_registered():
-    """The decal stack (obj.dgpc) exists once the add-on is registered; the scripts
-    run it straight from the build, so they enable it themselves where it is not."""
+    """The decal stack (obj.dgpc) exists once the add-on is registered (enable_addon);
+    a job says so when it could not be."""
+    enable_addon()
     if "dgpc" not in bpy.types.Object.bl_rna.properties:
-        import addon_utils
-
-        addon_utils.enable("dgpc_decal", default_set=False)
+        raise RuntimeError("the dgpc_decal add-on could not be registered")
 
 
 def execute(job: joblib.Job, base: str | None) -> dict:
