@@ -337,9 +337,11 @@ def _make_decal_object(obj, decal, patch, wm: WorldMesh, reason: str):
     offsets = np.concatenate(([0], np.cumsum(patch.face_sizes))).astype(np.int32)
     positions = np.asarray(wm.world.positions, dtype=float)[used]
     normals = _vertex_normals(positions, offsets, remap.astype(np.int64))
+    sign = 1.0
     if np.dot(normals.sum(axis=0), patch.normal) < 0:
-        normals = -normals
-    positions = positions + LIFT * decal.size * normals
+        sign = -1.0
+    lift = LIFT * decal.size  # finish() lifts it again by its place in the stack
+    positions = positions + lift * sign * normals
     inverse = np.array(wm.matrix.inverted_safe(), dtype=float)
     local = positions @ inverse[:3, :3].T + inverse[:3, 3]
     mesh = bpy.data.meshes.new(f"{decal.name} (decal)")
@@ -358,6 +360,8 @@ def _make_decal_object(obj, decal, patch, wm: WorldMesh, reason: str):
     decal_obj.parent = obj
     decal_obj.matrix_parent_inverse = Matrix.Identity(4)
     decal_obj["dgpc_decal_of"] = obj.name
+    decal_obj["dgpc_lift"] = lift * sign  # world offset along its vertex normals (signed)
+    decal_obj["dgpc_faces"] = [int(f) for f in patch.faces]  # the target's faces it covers
     decal_obj.hide_viewport = decal_obj.hide_render = decal.hide
     decal.decal_object = decal_obj
     mesh.materials.append(decal_material.decal_object_material(decal, "UVMap"))
@@ -400,6 +404,10 @@ def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_lay
     extracted = decal.kind == "OBJECT" and decal.object_reason == "EXTRACTED" and not decal.user_layer
     if force_object or extracted:
         _make_decal_object(obj, decal, patch, wm, "EXTRACTED")
+    elif not decal.user_layer and _covers_an_object_below(obj, decal, patch.faces):
+        # In a layer it would show under that object, which lies above the surface:
+        # an object too, lifted above it (finish() lifts objects in stacking order).
+        _make_decal_object(obj, decal, patch, wm, "NO_ROOM")
     else:
         decal.kind = "LAYER"
         if not _write_layer(obj, decal, patch, wm, occupied_by_layer, make_active):
@@ -423,8 +431,55 @@ def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_lay
 # === Stack operations
 
 
+def _covers_an_object_below(obj, decal, faces) -> bool:
+    """Whether `faces` meet the faces of a mesh-decal object lower in the stack."""
+    decals = list(obj.dgpc.decals)
+    below = decals[:next((k for k, d in enumerate(decals) if d.uid == decal.uid), len(decals))]
+    covered = set()
+    for d in below:
+        other = d.decal_object if d.kind == "OBJECT" else None
+        if other is not None:
+            covered.update(other.get("dgpc_faces", ()))
+    return bool(covered) and not covered.isdisjoint(int(f) for f in faces)
+
+
+def _relift(obj) -> None:
+    """Lift the mesh-decal objects in stacking order: each a step above the ones below
+    it, so that overlapping ones show in the stack's order (coplanar ones flicker, and
+    a Cycles ray through them goes black)."""
+    parts = [d for d in obj.dgpc.decals if d.kind == "OBJECT" and d.decal_object is not None]
+    if not parts:
+        return
+    base = LIFT * min(d.size for d in parts)
+    for rank, d in enumerate(parts):
+        other = d.decal_object
+        old = float(other.get("dgpc_lift", LIFT * d.size))
+        sign = 1.0 if old >= 0 else -1.0
+        new = sign * base * (1.0 + 0.25 * rank)
+        if abs(new - old) <= 1e-9 * base:
+            continue
+        mesh = other.data
+        local = np.empty(len(mesh.vertices) * 3, dtype=np.float64)
+        mesh.vertices.foreach_get("co", local)
+        matrix = np.array(other.matrix_world if other.parent is None else obj.matrix_world, dtype=float)
+        world = local.reshape(-1, 3) @ matrix[:3, :3].T + matrix[:3, 3]
+        offsets = np.empty(len(mesh.polygons) + 1, dtype=np.int64)
+        mesh.polygons.foreach_get("loop_start", offsets[:-1])
+        offsets[-1] = len(mesh.loops)
+        corners = np.empty(len(mesh.loops), dtype=np.int64)
+        mesh.loops.foreach_get("vertex_index", corners)
+        world = world + (new - old) * _vertex_normals(world, offsets, corners)
+        inverse = np.linalg.inv(matrix)
+        local = world @ inverse[:3, :3].T + inverse[:3, 3]
+        mesh.vertices.foreach_set("co", local.astype(np.float32).ravel())
+        mesh.update()
+        other["dgpc_lift"] = new
+
+
 def finish(obj) -> None:
-    """Chain the groups over the object's materials in stacking order."""
+    """Chain the groups over the object's materials in stacking order, and lift the
+    mesh-decal objects in that order."""
+    _relift(obj)
     decal_material.restack(obj, obj.dgpc.decals)
 
 
