@@ -79,11 +79,21 @@ class DGPC_OT_reapply_decals(_StackOperator, bpy.types.Operator):
             self.report({"INFO"}, f"'{obj.name}' has no decals")
             return {"CANCELLED"}
         reports = stack.reapply(obj)
-        for report in reports:
+        names = [d.name for d in obj.dgpc.decals]  # reapply keeps the list order
+        said = set()
+        for name, report in zip(names, reports):  # each warning names its decal: there are many
             for warning in report.warnings:
-                self.report({"WARNING"}, warning)
-        worst = max(r.max_abs_sigma for r in reports)
-        self.report({"INFO"}, f"re-applied {len(reports)} decals; {decal_logic.stretch_words(worst)}")
+                if warning.startswith("mesh "):  # about the mesh (its defects): once
+                    if warning not in said:
+                        said.add(warning)
+                        self.report({"WARNING"}, warning)
+                else:
+                    self.report({"WARNING"}, f"{name}: {warning}")
+        worst = max(range(len(reports)), key=lambda k: reports[k].max_abs_sigma)
+        words = decal_logic.stretch_words(reports[worst].max_abs_sigma)
+        if words != "no visible stretch":
+            words += f" (in '{names[worst]}')"
+        self.report({"INFO"}, f"re-applied {len(reports)} decal{'s' if len(reports) != 1 else ''}; {words}")
         return {"FINISHED"}
 
 

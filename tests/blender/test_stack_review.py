@@ -51,3 +51,27 @@ def test_a_decal_over_a_mesh_decal_object_is_an_object_above_it(scene):
     assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}
     assert [d.kind for d in obj.dgpc.decals] == ["LAYER", "OBJECT", "OBJECT"]
     assert lift(obj.dgpc.decals[2]) > lift(obj.dgpc.decals[1]) > 0.0
+
+
+def test_reapply_names_the_decal_of_each_warning_and_of_the_worst_stretch(scene, capsys):
+    obj = grid_object(n=8, h=0.25)
+    for x in (0.5, 1.5):
+        scene.cursor.location = (x, 1.0, 0.0)
+        assert stamp(size=0.6) == {"FINISHED"}
+    obj.dgpc.decals[1].name = "Logo"
+    near = [v for v in obj.data.vertices if abs(v.co.x - 1.5) < 0.3 and abs(v.co.y - 1.0) < 0.3]
+    for v in near:  # mirror the faces under "Logo": they stretch
+        v.co.x = 3.0 - v.co.x
+    obj.data.update()
+    capsys.readouterr()
+    assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}
+    out = capsys.readouterr().out
+    assert "re-applied 2 decals; stretch" in out and "(in 'Logo')" in out, out
+    for v in near:  # squash them to a point: a fold under "Logo", and a defect of the mesh
+        v.co.xy = (1.5, 1.0)
+    obj.data.update()
+    assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}
+    warnings = [line for line in capsys.readouterr().out.splitlines() if line.startswith("Warning")]
+    folds = [line for line in warnings if "fold" in line]
+    assert folds and all("Logo: " in line for line in folds), warnings
+    assert len([line for line in warnings if "coincident" in line]) == 1, warnings  # the mesh's: said once
