@@ -142,6 +142,78 @@ def restack(obj, decals) -> None:
         if below is not None:
             tree.links.new(below, output.inputs["Surface"])
     channels.after_restack(obj, wanted)  # Principled materials take the channels into their inputs
+    if not wanted:
+        restore_user_materials(obj)
+
+
+def _uses_nodes(mat) -> bool:
+    return bpy.app.version >= (5, 0, 0) or mat.use_nodes  # 5.x: always (reading use_nodes is deprecated)
+
+
+def _material_state(mat):
+    """What a user sees of a material: its settings, nodes, their inputs and links."""
+    def value(socket):
+        v = getattr(socket, "default_value", None)
+        try:
+            return tuple(round(float(x), 6) for x in v)
+        except TypeError:
+            return round(float(v), 6) if isinstance(v, (int, float)) else None
+    state = [tuple(round(c, 6) for c in mat.diffuse_color), round(mat.roughness, 6), round(mat.metallic, 6),
+             getattr(mat, "blend_method", None), _uses_nodes(mat)]
+    tree = mat.node_tree
+    if tree is not None and _uses_nodes(mat):
+        state.append(sorted((n.name, n.bl_idname, getattr(n, "image", None) and n.image.name,
+                             tuple(value(i) for i in n.inputs)) for n in tree.nodes))
+        state.append(sorted((l.from_node.name, l.from_socket.identifier, l.to_node.name, l.to_socket.identifier)
+                            for l in tree.links))
+    return state
+
+
+def restore_user_materials(obj) -> None:
+    """No decal of `obj` shows in its materials any more: undo what own_materials did
+    for them, where the user has not changed it since: the user's shared material back
+    in place of its copy, a material the add-on made (and its slot) removed, nodes the
+    add-on turned on turned off (5.x has no such switch; the tree stays there, unused
+    where 3.x/4.x turn it off)."""
+    if any(_is_decal_node(n) for slot in obj.material_slots if slot.material and slot.material.node_tree
+           for n in slot.material.node_tree.nodes):
+        return
+    mesh = obj.data
+    for index in range(len(obj.material_slots) - 1, -1, -1):
+        slot = obj.material_slots[index]
+        mat = slot.material
+        if mat is None:
+            continue
+        if mat.get(material.MADE_NODES) and bpy.app.version < (5, 0, 0):
+            mat.use_nodes = False
+        if material.MADE_NODES in mat:
+            del mat[material.MADE_NODES]
+        original = bpy.data.materials.get(mat.get(material.COPY_OF, "")) if material.COPY_OF in mat else None
+        if original is not None:
+            if _material_state(mat) == _material_state(original):
+                slot.material = original
+                if mat.users == 0:
+                    bpy.data.materials.remove(mat)
+            continue
+        made = mat.get(material.MADE)
+        if made in ("SLOT", "EMPTY_SLOT") and mat.users == 1:
+            fresh = bpy.data.materials.new("DGPC compare")
+            if bl_compat.ensure_node_tree(fresh):
+                principled = next((n for n in fresh.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"),
+                                  None)
+                if principled is not None:
+                    principled.inputs["Base Color"].default_value = tuple(fresh.diffuse_color)
+            if bpy.app.version < (5, 0, 0):
+                fresh.use_nodes = mat.use_nodes  # turned off above, as it was made
+            unchanged = _material_state(mat) == _material_state(fresh)
+            bpy.data.materials.remove(fresh)
+            if unchanged:
+                if made == "SLOT" and len(mesh.materials) == 1:
+                    mesh.materials.clear()  # (pop() leaves the objects' slot count as it was)
+                else:
+                    slot.material = None
+                bpy.data.materials.remove(mat)
+            continue
 
 
 def remove_group(uid: str) -> None:

@@ -34,22 +34,38 @@ def _decal_node(tree, uv_layer: str, role: str):
     return next((n for n in tree.nodes if n.get(TAG) == tag), None) or tree.nodes.get(f"DGPC {uv_layer} {role}")
 
 
+# Custom properties of what own_materials did to a material, so that it can be undone
+# once no decal needs it (decal_material.restore_user_materials).
+MADE = "dgpc_made"            # made by the add-on: "SLOT" (with its slot) or "EMPTY_SLOT"
+COPY_OF = "dgpc_copy_of"      # a copy of the user's shared material of this name
+MADE_NODES = "dgpc_made_nodes"  # the user's material had no nodes; the add-on turned them on
+
+
 def own_materials(obj, already_own=lambda mat: False) -> list:
     """The object's materials (each once, in slot order), made its own: a slot without
     one gets one; a material shared with other objects, which lack the decal's UV
     map, is copied rather than changed (unless `already_own(mat)`); a material
     without nodes gets them, keeping the look it had."""
     if not obj.material_slots:
-        obj.data.materials.append(bpy.data.materials.new(f"{obj.name} Base"))
+        mat = bpy.data.materials.new(f"{obj.name} Base")
+        mat[MADE] = "SLOT"  # the slot too: both go once no decal needs them (restore_user_materials)
+        obj.data.materials.append(mat)
     materials = []
     for slot in obj.material_slots:
         mat = slot.material
         if mat is None:
             mat = slot.material = bpy.data.materials.new(f"{obj.name} Base")
+            mat[MADE] = "EMPTY_SLOT"
         elif mat.users > 1 and not already_own(mat):
+            original = mat
             mat = slot.material = mat.copy()
+            mat[COPY_OF] = original.name
         colour = tuple(mat.diffuse_color)
-        if bl_compat.ensure_node_tree(mat):
+        if bpy.app.version < (5, 0, 0) and not mat.use_nodes and mat.node_tree is not None:
+            mat.use_nodes = True  # a tree the user turned off: the decal would go into a tree nothing reads
+            mat[MADE_NODES] = True
+        elif bl_compat.ensure_node_tree(mat):
+            mat[MADE_NODES] = True
             principled = next((n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"), None)
             if principled is not None:
                 principled.inputs["Base Color"].default_value = colour

@@ -157,6 +157,8 @@ def top_decal_node(mat):
 
 def chain(obj):
     """Group nodes from the bottom of the material's chain to its top, by decal name."""
+    if not obj.material_slots or obj.material_slots[0].material is None:
+        return []  # no decal left in a layer: the material the add-on made is gone
     link, socket = _top_link(obj.material_slots[0].material.node_tree)
     names = []
     while link is not None and link.from_node.bl_idname == "ShaderNodeGroup":

@@ -59,19 +59,110 @@ def test_reapply_names_the_decal_of_each_warning_and_of_the_worst_stretch(scene,
         scene.cursor.location = (x, 1.0, 0.0)
         assert stamp(size=0.6) == {"FINISHED"}
     obj.dgpc.decals[1].name = "Logo"
-    near = [v for v in obj.data.vertices if abs(v.co.x - 1.5) < 0.3 and abs(v.co.y - 1.0) < 0.3]
-    for v in near:  # mirror the faces under "Logo": they stretch
-        v.co.x = 3.0 - v.co.x
+    near = [v.index for v in obj.data.vertices if abs(v.co.x - 1.5) < 0.3 and abs(v.co.y - 1.0) < 0.3]
+    for k in near:  # mirror the faces under "Logo": they stretch
+        obj.data.vertices[k].co.x = 3.0 - obj.data.vertices[k].co.x
     obj.data.update()
     capsys.readouterr()
     assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}
     out = capsys.readouterr().out
     assert "re-applied 2 decals; stretch" in out and "(in 'Logo')" in out, out
-    for v in near:  # squash them to a point: a fold under "Logo", and a defect of the mesh
-        v.co.xy = (1.5, 1.0)
+    for k in near:  # squash them to a point: a fold under "Logo", and a defect of the mesh
+        obj.data.vertices[k].co.xy = (1.5, 1.0)
     obj.data.update()
     assert bpy.ops.dgpc.reapply_decals("EXEC_DEFAULT") == {"FINISHED"}
-    warnings = [line for line in capsys.readouterr().out.splitlines() if line.startswith("Warning")]
+    out = capsys.readouterr().out
+    warnings = [line for line in out.splitlines() if line.startswith("Warning")]
     folds = [line for line in warnings if "fold" in line]
-    assert folds and all("Logo: " in line for line in folds), warnings
+    assert folds and all("Logo: " in line for line in folds), out
     assert len([line for line in warnings if "coincident" in line]) == 1, warnings  # the mesh's: said once
+
+
+# === What a removed stack leaves behind
+
+
+def principled_material(name, colour):
+    mat = bpy.data.materials.new(name)
+    bl_nodes(mat)
+    mat.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = colour
+    return mat
+
+
+def bl_nodes(mat):
+    from dgpc_decal import bl_compat
+
+    bl_compat.ensure_node_tree(mat)
+
+
+def stamp_three_and_remove_them(scene, obj):
+    solid_image("Red", (1, 0, 0, 1))
+    for x in (0.8, 1.0, 1.2):
+        scene.cursor.location = (x, 1.0, 0.0)
+        assert stamp(size=0.8, image="Red") == {"FINISHED"}
+    assert chain_length(obj) == 3
+    while obj.dgpc.decals:
+        assert bpy.ops.dgpc.remove_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
+
+
+def chain_length(obj):
+    return sum(n.bl_idname == "ShaderNodeGroup" for s in obj.material_slots for n in s.material.node_tree.nodes)
+
+
+def test_removing_every_decal_gives_back_a_shared_material(scene):
+    obj = grid_object(n=8, h=0.25)
+    other = grid_object(n=2, h=0.25, name="Other")
+    mat = principled_material("Paint", (0.2, 0.7, 0.2, 1.0))
+    obj.data.materials.append(mat)
+    other.data.materials.append(mat)
+    bpy.context.view_layer.objects.active = obj
+    stamp_three_and_remove_them(scene, obj)
+    assert obj.material_slots[0].material == mat  # not the copy the decals needed
+    assert [m.name for m in bpy.data.materials] == ["Paint"]
+    assert not bpy.data.node_groups
+
+
+def test_a_shared_material_copy_the_user_changed_is_kept(scene):
+    obj = grid_object(n=8, h=0.25)
+    other = grid_object(n=2, h=0.25, name="Other")
+    mat = principled_material("Paint", (0.2, 0.7, 0.2, 1.0))
+    obj.data.materials.append(mat)
+    other.data.materials.append(mat)
+    bpy.context.view_layer.objects.active = obj
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=0.8, image=solid_image("Red", (1, 0, 0, 1)).name) == {"FINISHED"}
+    copy = obj.material_slots[0].material
+    assert copy != mat
+    copy.node_tree.nodes["Principled BSDF"].inputs["Roughness"].default_value = 0.123  # the user's edit
+    assert bpy.ops.dgpc.remove_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
+    assert obj.material_slots[0].material == copy and mat.users == 1
+
+
+def test_removing_every_decal_removes_the_material_it_made(scene):
+    obj = grid_object(n=8, h=0.25)  # no material
+    stamp_three_and_remove_them(scene, obj)
+    assert len(obj.data.materials) == 0 and len(obj.material_slots) == 0 and not bpy.data.materials
+
+
+def test_removing_every_decal_turns_off_the_nodes_it_turned_on(scene):
+    if bpy.app.version >= (5, 0, 0):
+        return  # a material always has nodes
+    obj = grid_object(n=8, h=0.25)
+    mat = bpy.data.materials.new("Flat")
+    mat.diffuse_color = (0.3, 0.3, 0.9, 1.0)
+    obj.data.materials.append(mat)
+    stamp_three_and_remove_them(scene, obj)
+    assert obj.material_slots[0].material == mat and not mat.use_nodes
+
+
+def test_a_material_with_its_nodes_turned_off_shows_the_decal(scene):
+    if bpy.app.version >= (5, 0, 0):
+        return
+    obj = grid_object(n=8, h=0.25)
+    mat = principled_material("Off", (0.2, 0.2, 0.2, 1.0))
+    mat.use_nodes = False  # a tree the user turned off
+    obj.data.materials.append(mat)
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=0.8, image=solid_image("Red", (1, 0, 0, 1)).name) == {"FINISHED"}
+    assert mat.use_nodes and chain_length(obj) == 1
+    assert bpy.ops.dgpc.remove_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
+    assert not mat.use_nodes
