@@ -119,8 +119,15 @@ if(DGPC_BUILD_PYTHON)
     set_tests_properties(blender_gui_workflow_3x PROPERTIES
       ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon;DGPC_ADDON_ZIP=${CMAKE_BINARY_DIR}/dgpc_decal.zip;BLENDER_USER_SCRIPTS=${CMAKE_BINARY_DIR}/gui_workflow_user/scripts;BLENDER_USER_CONFIG=${CMAKE_BINARY_DIR}/gui_workflow_user/config;LIBGL_ALWAYS_SOFTWARE=1"
       TIMEOUT 600)
+    # The stack's undo in the real GUI: every stack operator, as the panel runs it, is one
+    # undo step (Object and Edit Mode); the panel's labels fit the default sidebar.
+    add_test(NAME blender_gui_review_3x COMMAND ${DGPC_XVFB_RUN} -a -s "-screen 0 1280x800x24" ${DGPC_BLENDER}
+      --factory-startup --enable-event-simulate --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/gui_review.py)
+    set_tests_properties(blender_gui_review_3x PROPERTIES
+      ENVIRONMENT "DGPC_ADDON_PATH=${CMAKE_BINARY_DIR}/addon;LIBGL_ALWAYS_SOFTWARE=1"
+      TIMEOUT 600)
   else()
-    foreach(t blender_gui_3x blender_gui_workflow_3x)
+    foreach(t blender_gui_3x blender_gui_workflow_3x blender_gui_review_3x)
       add_test(NAME ${t} COMMAND sh -c "echo '${t}: skipped: no xvfb-run (scripts/setup.sh installs xvfb)'; exit 77")
       set_tests_properties(${t} PROPERTIES SKIP_RETURN_CODE 77)
     endforeach()

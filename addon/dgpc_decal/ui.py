@@ -5,6 +5,11 @@ import bpy
 
 from . import decal_logic
 
+# Labels that must fit the default sidebar (tests/blender/gui_review.py measures them).
+SHARED_LABEL = "Mesh shared by {users} objects"
+MODIFIER_LABEL = "Stamped below modifiers"  # the report says more: the stretch is the cage's
+NO_ROOM_LABEL = "No room in the UV layers"
+
 
 class DGPC_UL_decals(bpy.types.UIList):
     """The decal stack, top of the stack first: select, rename (double click), hide."""
@@ -38,7 +43,7 @@ class DGPC_PT_main(bpy.types.Panel):
         layout = self.layout
         layout.use_property_split = True
         layout.use_property_decorate = False
-        layout.template_ID(settings, "image", new="image.new", open="image.open")
+        layout.template_ID(settings, "image", open="image.open")  # (no New: room for the name)
         col = layout.column()
         col.prop(settings, "size")
         col.prop(settings, "rotation")
@@ -56,10 +61,10 @@ class DGPC_PT_main(bpy.types.Panel):
         users = obj.data.users - (1 if obj.data.use_fake_user else 0)
         if users > 1:
             box = layout.box()
-            box.label(text=f"Mesh shared by {users} objects", icon="ERROR")
+            box.label(text=SHARED_LABEL.format(users=users), icon="ERROR")
             box.operator("dgpc.make_single_user")
         if any(m.show_viewport for m in obj.modifiers):
-            layout.label(text="Decals follow the mesh below modifiers", icon="MODIFIER")
+            layout.label(text=MODIFIER_LABEL, icon="MODIFIER")
 
 
 class DGPC_PT_stack(bpy.types.Panel):
@@ -101,7 +106,7 @@ class DGPC_PT_stack(bpy.types.Panel):
         elif decal.decal_object is not None:
             col.label(text=f"Object {decal.decal_object.name}", icon="OBJECT_DATA")
             if decal.object_reason == "NO_ROOM":  # re-apply moves it back into a layer with room
-                col.label(text="No room in the UV layers", icon="INFO")
+                col.label(text=NO_ROOM_LABEL, icon="INFO")
         col.label(text=decal_logic.stretch_words(decal.stretch).capitalize(), icon="INFO")
         if decal.kind == "LAYER":
             layout.operator("dgpc.extract_decal", icon="DUPLICATE")
