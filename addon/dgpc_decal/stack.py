@@ -508,8 +508,37 @@ def move(obj, index: int, direction: str) -> int:
         return index
     decals.move(index, target)
     obj.dgpc.active_index = target
+    if _layer_decal_over_an_object(obj):
+        # A layer decal now above a mesh-decal object it overlaps would show under it:
+        # place the stack again in its new order (it becomes an object above that one).
+        try:
+            reapply(obj)
+        except Exception:
+            decals.move(target, index)
+            obj.dgpc.active_index = index
+            finish(obj)
+            raise
+        return target
     finish(obj)
     return target
+
+
+def _layer_decal_over_an_object(obj) -> bool:
+    """Whether a layer decal overlaps a mesh-decal object lower in the stack."""
+    mesh = obj.data
+    offsets = np.empty(len(mesh.polygons) + 1, dtype=np.int64)
+    mesh.polygons.foreach_get("loop_start", offsets[:-1])
+    offsets[-1] = len(mesh.loops)
+    covered = set()
+    for d in obj.dgpc.decals:
+        if d.kind == "OBJECT" and d.decal_object is not None:
+            covered.update(int(f) for f in d.decal_object.get("dgpc_faces", ()))
+        elif d.kind == "LAYER" and covered and d.uv_layer and mesh.uv_layers.get(d.uv_layer) is not None:
+            uv = read_uv(mesh, d.uv_layer)
+            faces = occupied_faces(uv, offsets) if d.user_layer else _decal_faces_on_layer(uv, offsets, d)
+            if not covered.isdisjoint(np.flatnonzero(faces).tolist()):
+                return True
+    return False
 
 
 def reapply(obj) -> list:
@@ -589,5 +618,9 @@ def stamp(obj, decal_settings: dict, where: dict, make_active: bool = False, edi
                 for key, value in saved.items():
                     setattr(decal, key, value)
             raise
+    if edit is not None and _layer_decal_over_an_object(obj):
+        reapply(obj)  # the edited decal became an object under a layer decal above it: place them in order
+        decal = next(d for d in obj.dgpc.decals if d.uid == edit.uid)
+        return decal, report
     finish(obj)
     return decal, report

@@ -166,3 +166,35 @@ def test_a_material_with_its_nodes_turned_off_shows_the_decal(scene):
     assert mat.use_nodes and chain_length(obj) == 1
     assert bpy.ops.dgpc.remove_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
     assert not mat.use_nodes
+
+
+def test_a_layer_decal_moved_above_a_mesh_decal_object_becomes_an_object_above_it(scene):
+    obj = grid_object(n=10, h=0.2)
+    one_layer_of_room(obj)
+    solid_image("Red", (1, 0, 0, 1))
+    for x in (0.8, 1.1):
+        scene.cursor.location = (x, 1.0, 0.0)
+        assert stamp(size=0.6, image="Red") == {"FINISHED"}
+    assert [d.kind for d in obj.dgpc.decals] == ["LAYER", "OBJECT"]
+    first = obj.dgpc.decals[0].name
+    assert bpy.ops.dgpc.move_decal("EXEC_DEFAULT", index=0, direction="UP") == {"FINISHED"}
+    below, above = obj.dgpc.decals
+    assert above.name == first and above.kind == "OBJECT", "in its layer it would show under the object"
+    assert below.kind == "LAYER" and below.decal_object is None  # room in the layer again: back in it
+    assert bpy.ops.dgpc.move_decal("EXEC_DEFAULT", index=1, direction="DOWN") == {"FINISHED"}
+    assert obj.dgpc.decals[0].name == first
+
+
+def test_an_edit_that_makes_an_object_under_a_layer_decal_keeps_the_order(scene):
+    obj = grid_object(n=10, h=0.2)
+    one_layer_of_room(obj)
+    solid_image("Red", (1, 0, 0, 1))
+    for x in (0.3, 1.7, 1.0):  # A and B in the layer; C between them, over neither
+        scene.cursor.location = (x, 1.0, 0.0)
+        assert stamp(size=0.4, image="Red") == {"FINISHED"}
+    assert [d.kind for d in obj.dgpc.decals] == ["LAYER", "LAYER", "LAYER"]
+    # A moves over B: an object (B is in the layer), below B, which overlaps it.
+    assert bpy.ops.dgpc.edit_decal("EXEC_DEFAULT", index=0, location=(1.6, 1.0, 0.0)) == {"FINISHED"}
+    a, b, c = obj.dgpc.decals
+    assert not (a.kind == "OBJECT" and b.kind == "LAYER"), "B would show under A, which is below it"
+    assert (a.kind, b.kind, c.kind) == ("LAYER", "OBJECT", "LAYER")  # placed again in stacking order
