@@ -42,6 +42,13 @@ def mesh_bytes(mesh):
         attr.data.foreach_get(key, values)
         out[attr.name] = values.tobytes()
     out["uv layers"] = tuple(l.name for l in mesh.uv_layers)
+    for layer in mesh.uv_layers:  # UV maps and positions are not generic attributes in 3.4
+        uv = np.empty(len(layer.data) * 2, dtype=np.float32)
+        layer.data.foreach_get("uv", uv)
+        out["uv " + layer.name] = uv.tobytes()
+    co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
+    mesh.vertices.foreach_get("co", co)
+    out["vertex positions"] = co.tobytes()
     return out
 
 
