@@ -42,6 +42,13 @@ def mesh_bytes(mesh):
         attr.data.foreach_get(key, values)
         out[attr.name] = values.tobytes()
     out["uv layers"] = tuple(l.name for l in mesh.uv_layers)
+    for layer in mesh.uv_layers:  # UV maps and positions are not generic attributes in 3.4
+        uv = np.empty(len(layer.data) * 2, dtype=np.float32)
+        layer.data.foreach_get("uv", uv)
+        out["uv " + layer.name] = uv.tobytes()
+    co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
+    mesh.vertices.foreach_get("co", co)
+    out["vertex positions"] = co.tobytes()
     return out
 
 
@@ -157,6 +164,8 @@ def top_decal_node(mat):
 
 def chain(obj):
     """Group nodes from the bottom of the material's chain to its top, by decal name."""
+    if not obj.material_slots or obj.material_slots[0].material is None:
+        return []  # no decal left in a layer: the material the add-on made is gone
     link, socket = _top_link(obj.material_slots[0].material.node_tree)
     names = []
     while link is not None and link.from_node.bl_idname == "ShaderNodeGroup":
