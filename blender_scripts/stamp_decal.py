@@ -188,7 +188,11 @@ def _load_image(path, what, data=False):
     full = os.path.abspath(path)
     if not os.path.isfile(full):
         raise ValueError(f"{what} image '{path}' does not exist")
-    image = bpy.data.images.load(full, check_existing=True)
+    try:
+        image = bpy.data.images.load(full, check_existing=True)
+    except RuntimeError as error:
+        raise ValueError(f"cannot load {what} image '{path}': {error}") from None
+    material.check_readable(image, path)
     if data and image.colorspace_settings.name != "Non-Color":
         image.colorspace_settings.name = "Non-Color"
     return image

@@ -28,6 +28,17 @@ def check_uv_layer(uv_layer: str) -> None:
         raise ValueError(problem)
 
 
+def check_readable(image, shown: str) -> None:
+    """ValueError unless `image` has pixels: Blender "loads" a file that is not an image
+    (or a missing one) as a 0 x 0 image, and a decal with it would show nothing. A
+    datablock made by that failed load and used by nothing is removed again."""
+    if 0 not in tuple(image.size):
+        return
+    if image.users == 0:
+        bpy.data.images.remove(image)
+    raise ValueError(f"cannot read image '{shown}': not an image file Blender can open, or its file is missing")
+
+
 def _decal_node(tree, uv_layer: str, role: str):
     """This layer's decal node of `role`: tagged, or (files from before the tag) named."""
     tag = f"{role}:{uv_layer}"

@@ -6,6 +6,7 @@ import bpy
 from bpy.props import BoolProperty, StringProperty
 from mathutils import Vector
 
+from . import material
 from .channels import ChannelOperatorProperties
 from .props import STAMP_KEYS, StampProperties
 
@@ -18,13 +19,16 @@ def resolve_image(name: str, filepath: str):
         if not os.path.isfile(path):
             raise ValueError(f"image file '{filepath}' does not exist")
         try:
-            return bpy.data.images.load(path, check_existing=True)
+            image = bpy.data.images.load(path, check_existing=True)
         except RuntimeError as error:
             raise ValueError(f"cannot load image '{filepath}': {error}") from None
+        material.check_readable(image, filepath)
+        return image
     if name:
         image = bpy.data.images.get(name)
         if image is None:
             raise ValueError(f"there is no image named '{name}' in this file")
+        material.check_readable(image, name)
         return image
     return None
 

@@ -36,6 +36,17 @@ def test_empty_uv_layer_name(scene):
     assert len(obj.data.uv_layers) == 0
 
 
+def test_a_file_that_is_not_an_image_is_refused(scene, tmp_path):
+    obj = grid_object(n=2)
+    bad = tmp_path / "not_an_image.png"
+    bad.write_text("x")
+    before = set(bpy.data.images.keys())
+    with pytest.raises(RuntimeError, match="cannot read image '.*not_an_image.png'"):
+        stamp(size=1.0, filepath=str(bad))
+    assert untouched(obj.data) and len(obj.dgpc.decals) == 0
+    assert set(bpy.data.images.keys()) == before  # the failed load's 0 x 0 image is gone again
+
+
 def test_no_vertex_selected(scene):
     obj = grid_object(n=2)
     for v in obj.data.vertices:

@@ -320,6 +320,16 @@ def test_restamping_a_file_from_before_the_stack_replaces_its_loose_nodes(scene,
     assert other.get(material.TAG) == "Mix:Other" and other.inputs[1].links[0].from_node == base
 
 
+def test_a_file_that_is_not_an_image_fails_the_job(scene, tmp_path):
+    obj = grid_object(n=4, h=0.5)
+    bad = tmp_path / "not_an_image.png"
+    bad.write_text("x")
+    job = stamp_decal.joblib.parse_job({"object": "Grid", "vertex": 12, "size": 1.0, "image": str(bad)}, 0)
+    record = stamp_decal.execute(job, None)
+    assert record["status"] == "failed" and record["error"].startswith("cannot read image"), record["error"]
+    assert len(obj.data.uv_layers) == 0 and not obj.dgpc.decals and not obj.material_slots
+
+
 def test_a_bad_layer_name_fails_before_anything_is_written(scene, tmp_path):
     """Every decal's names are checked before the job writes its first decal: a
     decal image needs a layer name its material's UV Map node can read."""
