@@ -53,6 +53,11 @@ def reach_radius(size: float, aspect: float, margin: float) -> float:
 # === Words
 
 
+def folded_text(faces: int) -> str:
+    """The warning for faces whose image folds over (shown black)."""
+    return f"{faces} face{'' if faces == 1 else 's'} fold{'s' if faces == 1 else ''} over inside the decal (shown black)"
+
+
 def stretch_words(max_abs_sigma: float) -> str:
     """sigma = log(area on the surface / area in the image): an artist reads the largest
     area change as a percentage."""

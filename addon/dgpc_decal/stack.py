@@ -421,7 +421,7 @@ def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_lay
     report = Report(len(patch.faces), patch.max_abs_sigma, largest_abs_sigma=float(unfolded.max(initial=0.0)),
                     source=patch.source)
     if patch.folded.any():
-        report.warnings.append(f"{int(patch.folded.sum())} faces fold over inside the decal (shown black)")
+        report.warnings.append(decal_logic.folded_text(int(patch.folded.sum())))
     defects = core.describe_defects(entry.mesh.defects)
     if defects:
         report.warnings.append(defects)

@@ -62,7 +62,10 @@ class DGPC_OT_move_decal(_StackOperator, bpy.types.Operator):
         from . import stack
 
         index = obj.dgpc.active_index if self.index < 0 else self.index
-        stack.move(obj, index, self.direction)
+        if stack.move(obj, index, self.direction) == index:  # already at the top or bottom: no undo step
+            self.report({"INFO"}, f"'{obj.dgpc.decals[index].name}' is already at the "
+                        f"{'top' if self.direction == 'UP' else 'bottom'} of the stack")
+            return {"CANCELLED"}
         return {"FINISHED"}
 
 

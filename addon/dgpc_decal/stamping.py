@@ -13,7 +13,7 @@ import bpy
 import numpy as np
 from mathutils import Matrix, Vector
 
-from . import bl_mesh, core
+from . import bl_mesh, core, decal_logic
 
 CACHE = core.MeshCache()
 
@@ -142,7 +142,7 @@ def _stamp(obj, request, vertex, was_edit, context) -> StampReport:
     if defects:
         warnings.append(defects)
     if result.folded_faces:
-        warnings.append(f"{result.folded_faces} faces fold over inside the decal (shown black)")
+        warnings.append(decal_logic.folded_text(result.folded_faces))
     return StampReport(warnings, result.covered_faces, result.max_abs_sigma, result.folded_faces, result.source)
 
 

@@ -187,6 +187,10 @@ def test_overlapping_decals_reorder_and_delete(scene):
     assert decal_names(obj) == ["Green", "Red", "Blue"] and chain(obj) == ["Green", "Red", "Blue"]
     assert bpy.ops.dgpc.move_decal("EXEC_DEFAULT", index=2, direction="DOWN") == {"FINISHED"}
     assert decal_names(obj) == ["Green", "Blue", "Red"] and chain(obj) == ["Green", "Blue", "Red"]
+    # At the top or the bottom nothing moves, and the operator says so (no empty undo step).
+    assert bpy.ops.dgpc.move_decal("EXEC_DEFAULT", index=2, direction="UP") == {"CANCELLED"}
+    assert bpy.ops.dgpc.move_decal("EXEC_DEFAULT", index=0, direction="DOWN") == {"CANCELLED"}
+    assert decal_names(obj) == ["Green", "Blue", "Red"]
     uid = obj.dgpc.decals[1].uid
     layer = obj.dgpc.decals[1].uv_layer
     assert bpy.ops.dgpc.remove_decal("EXEC_DEFAULT", index=1) == {"FINISHED"}

@@ -58,6 +58,11 @@ def test_stretch_words():
 # === Anchors
 
 
+def test_folded_text_counts_in_words():
+    assert logic.folded_text(1) == "1 face folds over inside the decal (shown black)"
+    assert logic.folded_text(3) == "3 faces fold over inside the decal (shown black)"
+
+
 def test_anchor_face_holds_only_on_its_face():
     square = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], dtype=float)
     assert logic.anchor_face_holds(square, (0.5, 0.5, 0.0), 1.0)
