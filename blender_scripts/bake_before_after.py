@@ -87,7 +87,7 @@ def main(out_dir, size):
         with bake.export_without_decal_layers(obj):  # as stamp_decal.py --export: the asset's UV map only
             bpy.ops.export_scene.gltf(filepath=glb, export_format="GLB", use_selection=True, **bake.gltf_options())
         bpy.ops.wm.read_factory_settings(use_empty=True)
-        if not hasattr(np, "bool"):  # Debian's 3.4.1 importer still uses np.bool, gone from its NumPy
+        if "bool" not in vars(np):  # Debian's 3.4.1 importer still uses np.bool, gone from its NumPy
             np.bool = bool
         bpy.ops.import_scene.gltf(filepath=glb)
         stage()

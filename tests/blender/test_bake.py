@@ -462,7 +462,7 @@ def uv_at(obj, uv_name, origin, direction):
 def import_glb(path):
     """Blender's bundled glTF importer. Debian's Blender 3.4.1 ships an importer that still
     uses `np.bool`, which Debian's NumPy (1.24+) no longer has: give it the builtin back."""
-    if not hasattr(np, "bool"):
+    if "bool" not in vars(np):
         np.bool = bool
     assert bpy.ops.import_scene.gltf(filepath=str(path)) == {"FINISHED"}
 
