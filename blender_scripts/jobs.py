@@ -8,8 +8,9 @@ or one DECAL's keys at the top level. A DECAL holds one of "point": [x, y, z],
 "vertex": k or "cursor": true, a positive "size", and optional "rotation"
 (degrees), "up": [x, y, z], "image" and "uv_layer", and its material channels:
 "normal" (a PNG), "roughness" and "metallic" (a PNG or a number in [0, 1]) and
-"emission" (a PNG); channels need "image" or "normal" (the mask is the alpha of
-"image", else of "normal": a decal with "normal" and no "image" is normal-only). Decal k
+"emission" (a PNG). The decal's mask is the alpha of "image", else of "normal", else
+of the first PNG of "roughness", "metallic", "emission", else (numbers only) the decal's
+square: a decal without "image" leaves the colour alone and sets its channels. Decal k
 of a job (0-based) writes the UV layer "uv_layer", by default "Decal" for k = 0,
 else "Decal_<k+1>". A job may bake its decals into the object's own UV map
 ("bake": true, with optional "bake_uv", "bake_size" and "bake_dir") and export
@@ -160,10 +161,6 @@ def parse_decal(data: dict, k: int, where: str, label=_quoted) -> Decal:
     emission = check.string(data.get("emission"), "emission")
     roughness, metallic = (check.path_or_unit(data[key], key) if data.get(key) is not None else None
                            for key in ("roughness", "metallic"))
-    given = [key for key in CHANNEL_KEYS if data.get(key) is not None]
-    if given and image is None and normal is None:
-        raise UsageError(f"{where}{label(given[0])} needs {label('image')} or {label('normal')} (the alpha of the "
-                         "image, else of the normal map, is the decal's mask)")
     return Decal(base=base, size=size, uv_layer=uv_layer, point=point, vertex=vertex, rotation=rotation, up=up,
                  image=image, normal=normal, roughness=roughness, metallic=metallic, emission=emission)
 

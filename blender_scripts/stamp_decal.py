@@ -110,7 +110,8 @@ def parse(argv):
     p.add_argument("--image", help="PNG to show through the decal UVs")
     p.add_argument("--normal", help="tangent-space normal map PNG of the decal (without --image: a normal-only decal, "
                    "masked by the map's alpha)")
-    p.add_argument("--roughness", help="roughness of the decal: a PNG or a value in [0, 1]")
+    p.add_argument("--roughness", help="roughness of the decal: a PNG or a value in [0, 1] (without --image and "
+                   "--normal: masked by the PNG's alpha, or a value by the decal's square)")
     p.add_argument("--metallic", help="metallic of the decal: a PNG or a value in [0, 1]")
     p.add_argument("--emission", help="emission PNG of the decal")
     p.add_argument("--bake", action="store_true", default=None, help="bake the decals into the object's UV map")
@@ -222,16 +223,17 @@ def decal_settings(obj, decal: joblib.Decal, bake: bool = False, colours: bool =
     """The stack record's fields of a jobs-file decal, as the operator
     dgpc.stamp_decal(uv_layer=...) sets them; its layer's names and its images are
     checked here, before anything is written (ValueError)."""
-    from dgpc_decal import bl_mesh, decal_logic
+    from dgpc_decal import bl_mesh, channels as channel_fields, decal_logic
 
-    if bake and decal.image is None and decal.normal is None:
-        raise ValueError("a decal without 'image' or 'normal' cannot be baked: give it one")
+    if bake and decal.image is None and not decal.has_channels:
+        raise ValueError("a decal without an image or a channel cannot be baked: give it 'image', 'normal', "
+                         "'roughness', 'metallic' or 'emission'")
     n_vertices = len(obj.data.vertices)
     if decal.vertex is not None and not decal.vertex < n_vertices:
         raise ValueError(f"vertex {decal.vertex} is out of range for {n_vertices} vertices")
     names = stamping.attribute_names(decal.uv_layer)
     image = None
-    if decal.image is not None or decal.normal is not None:
+    if decal.image is not None or decal.has_channels:
         material.check_uv_layer(decal.uv_layer)  # the material's UV Map node must read it
     bl_mesh.check_names(obj.data, decal.uv_layer, names[0] if colours else None, names[1:])
     if decal.image is not None:
@@ -242,7 +244,9 @@ def decal_settings(obj, decal: joblib.Decal, bake: bool = False, colours: bool =
 
         up = tuple(obj.matrix_world.to_3x3().inverted_safe() @ Vector(decal.up))
     channels = channel_settings(decal)
-    shape = image or channels.get("normal_image")  # a normal-only decal takes its map's shape
+    # The image whose alpha is the mask gives the shape: the colour image, else the normal map,
+    # else the roughness, metallic or emission image; a decal of constants is square.
+    shape = channel_fields.mask_image(dict(channels, image=image))
     return dict(size=decal.size, rotation=math.radians(decal.rotation), up=up, image=image,
                 aspect=decal_logic.image_aspect(*shape.size) if shape is not None else 1.0,
                 uv_layer=decal.uv_layer, name=decal.uv_layer, write_colors=colours, **channels)

@@ -8,9 +8,11 @@ per channel besides its Shader pair:
     Normal: out = normalize(in + f (decal - in)), the decal's normal from a Normal Map
             node on the decal's own UVs (MikkTSpace tangents from them)
 
-with f = the colour image's alpha x opacity (a normal-only decal, without a colour
-image: the normal map's alpha x opacity), 0 outside the decal, so every channel passes
-through there. A material whose surface output is a Principled BSDF gets the groups
+with f = mask x opacity, 0 outside the decal, so every channel passes through there.
+The mask (mask_image) is the alpha of the decal's colour image; a decal without one takes
+the alpha of its normal map, else of its roughness, metallic or emission image (the
+first of them given, in that order), else (constants only) its rectangle itself: 1 where
+its UVs lie in [0, 1]^2, the clip of the colour path. Such decals leave the colour alone. A material whose surface output is a Principled BSDF gets the groups
 chained into that BSDF's inputs (after_restack), colour decals too; its shader input is
 then left alone. For any other material the group's Shader path (a Mix Shader over the
 material's shader) carries the decal, with its channels on the decal's own Principled
@@ -93,9 +95,23 @@ def active_channels(decal) -> list:
 
 
 def shows(decal) -> bool:
-    """Whether a layer decal shows in the material: it has a colour image, or a normal map
-    (a normal-only decal, masked by the normal map's alpha). Others are UVs only."""
-    return decal.image is not None or decal.normal_image is not None
+    """Whether a layer decal shows in the material: it carries a channel (a colour image, a
+    normal map, a roughness, metallic or emission). Others are UVs only."""
+    return bool(active_channels(decal))
+
+
+# The images whose alpha may be a decal's mask, in order: the first one given is.
+MASK_FIELDS = ("image", "normal_image", "roughness_image", "metallic_image", "emission_image")
+
+
+def mask_image(decal):
+    """The image whose alpha (CLIP: 0 outside the decal) is the decal's mask, and whose shape
+    (aspect) is the decal's: its colour image, else its normal map, else its roughness,
+    metallic or emission image, the first given; None (a decal of constants): the mask is
+    the decal's rectangle, square unless its aspect says otherwise. `decal`: a record, or
+    a dict of its fields (the stamp's settings)."""
+    get = decal.get if isinstance(decal, dict) else (lambda key: getattr(decal, key, None))
+    return next((get(key) for key in MASK_FIELDS if get(key) is not None), None)
 
 
 # === Sockets and nodes
@@ -159,6 +175,30 @@ def _texture(nodes, links, uv, image, label, data: bool):
     return tex
 
 
+def _rectangle(nodes, links, uv):
+    """1 where the decal's UVs lie in [0, 1]^2 (max(|u - 1/2|, |v - 1/2|) < 1/2), else 0: the
+    mask of a decal of constants, the region where the colour path's CLIP shows an image."""
+    centred = nodes.new("ShaderNodeVectorMath")
+    centred.name, centred.operation = PREFIX + "Rect Centre", "SUBTRACT"
+    links.new(uv, centred.inputs[0])
+    centred.inputs[1].default_value = (0.5, 0.5, 0.0)
+    absolute = nodes.new("ShaderNodeVectorMath")
+    absolute.name, absolute.operation = PREFIX + "Rect Abs", "ABSOLUTE"
+    links.new(centred.outputs["Vector"], absolute.inputs[0])
+    xyz = nodes.new("ShaderNodeSeparateXYZ")
+    xyz.name = PREFIX + "Rect XYZ"
+    links.new(absolute.outputs["Vector"], xyz.inputs[0])
+    longest = nodes.new("ShaderNodeMath")
+    longest.name, longest.operation = PREFIX + "Rect Max", "MAXIMUM"
+    links.new(xyz.outputs["X"], longest.inputs[0])
+    links.new(xyz.outputs["Y"], longest.inputs[1])
+    inside = nodes.new("ShaderNodeMath")
+    inside.name, inside.operation = PREFIX + "Rect Inside", "LESS_THAN"
+    links.new(longest.outputs[0], inside.inputs[0])
+    inside.inputs[1].default_value = 0.5
+    return inside.outputs[0]
+
+
 def build_group_channels(group, decal) -> None:
     """(Re)build the channel nodes of a decal's group: called by ensure_group."""
     _ensure_sockets(group)
@@ -172,25 +212,26 @@ def build_group_channels(group, decal) -> None:
     shader = nodes["Shader"]                        # the decal's own Principled (Shader path)
     colour = nodes["Image"].outputs["Color"]
     normal_tex = _texture(nodes, links, uv, decal.normal_image, "Normal", True) if decal.normal_image else None
+    textures = {"normal_image": normal_tex}  # field -> its texture node (the mask may be one's alpha)
     if decal.image is not None:
         links.new(_mix(nodes, links, factor, gin.outputs["Base Color"], colour, True, "Color Mix"),
                   gout.inputs["Base Color"])
         links.new(nodes["Image"].outputs["Alpha"], nodes["Opacity"].inputs[0])
         links.new(nodes["Mix"].outputs[0], gout.inputs[0])
     else:
-        # No colour image (a normal-only decal): the colour passes through, the mask is the
-        # normal map's alpha (CLIP: 0 outside the decal), and the shader path is the
-        # material's own shader (a non-Principled material cannot take the normal).
+        # No colour image (a normal, roughness, metallic or emission decal): the colour passes
+        # through, the mask is set below (mask_image's alpha, or the rectangle), and the shader
+        # path is the material's own shader (a non-Principled material cannot take the channels).
         links.new(gin.outputs["Base Color"], gout.inputs["Base Color"])
-        if normal_tex is not None:
-            links.new(normal_tex.outputs["Alpha"], nodes["Opacity"].inputs[0])
         links.new(gin.outputs[0], gout.inputs[0])
     for name, use, value, image in (("Roughness", decal.use_roughness, decal.roughness, decal.roughness_image),
                                     ("Metallic", decal.use_metallic, decal.metallic, decal.metallic_image)):
         if not use and image is None:
             links.new(gin.outputs[name], gout.inputs[name])
             continue
-        source = _texture(nodes, links, uv, image, name, True).outputs["Color"] if image is not None else value
+        if image is not None:
+            textures[name.lower() + "_image"] = _texture(nodes, links, uv, image, name, True)
+        source = textures[name.lower() + "_image"].outputs["Color"] if image is not None else value
         mixed = _mix(nodes, links, factor, gin.outputs[name], source, False, name + " Mix")
         links.new(mixed, gout.inputs[name])
         if image is not None:
@@ -205,7 +246,8 @@ def build_group_channels(group, decal) -> None:
         _by_id(strength.inputs, "Factor_Float").default_value = 1.0
         a = _by_id(strength.inputs, "A_Color")
         if decal.emission_image is not None:
-            links.new(_texture(nodes, links, uv, decal.emission_image, "Emission", False).outputs["Color"], a)
+            textures["emission_image"] = _texture(nodes, links, uv, decal.emission_image, "Emission", False)
+            links.new(textures["emission_image"].outputs["Color"], a)
         else:
             a.default_value = (*decal.emission_color, 1.0)
         s = decal.emission_strength
@@ -245,6 +287,10 @@ def build_group_channels(group, decal) -> None:
         links.new(norm.outputs["Vector"], gout.inputs["Normal"])
     else:
         links.new(gin.outputs["Normal"], gout.inputs["Normal"])
+    if decal.image is None:
+        field = next((key for key in MASK_FIELDS if getattr(decal, key, None) is not None), None)
+        mask = textures[field].outputs["Alpha"] if field is not None else _rectangle(nodes, links, uv)
+        links.new(mask, nodes["Opacity"].inputs[0])
     for k, node in enumerate(n for n in nodes if n.name.startswith(PREFIX)):
         node.location = (-600 + 200 * (k % 4), -500 - 220 * (k // 4))
 
@@ -481,8 +527,10 @@ class DGPC_PT_channels(bpy.types.Panel):
             decal = stack.decals[stack.active_index]
             col = layout.column()
             if decal.image is None:
-                col.label(text="Normal-only decal: masked by the normal map's alpha" if decal.normal_image
-                          else "No image: a normal map makes it a normal-only decal", icon="INFO")
+                mask = mask_image(decal)
+                col.label(text=f"No colour image: masked by the alpha of '{mask.name}'" if mask is not None else
+                          "No colour image: masked by the decal's rectangle" if shows(decal) else
+                          "No image: give it a channel below (normal, roughness, metallic, emission)", icon="INFO")
             col.template_ID(decal, "normal_image", open="image.open")
             col.prop(decal, "normal_strength", text="Strength")
             for key in ("roughness", "metallic"):

@@ -91,7 +91,7 @@ class DGPC_OT_stamp_decal(ChannelOperatorProperties, StampProperties, bpy.types.
                             write_colors=self.write_colors, opacity=self.opacity, image=image,
                             uv_layer=self.uv_layer, name=self.name)
             settings.update(channels.operator_settings(self))
-            shape = image or settings.get("normal_image")  # a normal-only decal takes its map's shape
+            shape = channels.mask_image(settings)  # the image whose alpha is the mask; None: square
             settings["aspect"] = decal_logic.image_aspect(*shape.size) if shape is not None else 1.0
             decal, report = stack.stamp(obj, settings, where, make_active=self.make_active)
         except (ValueError, ImportError) as error:

@@ -434,6 +434,121 @@ def test_a_normal_map_given_in_the_panel_to_an_image_less_decal_makes_it_normal_
     assert_normal_only_bake(obj, mat)
 
 
+# === Channel-only decals: a roughness, metallic or emission without a colour image
+
+INSIDE_EDGE, OUTSIDE_EDGE = (0.27, 0.5), (0.23, 0.5)  # texel centres 0.266 and 0.234; the decal's edge at 0.25
+
+
+def baked_images(obj):
+    nodes = obj.material_slots[0].material.node_tree.nodes
+    return {c: nodes[f"Baked {c}"].image for c in ("color", "normal", "roughness", "metallic", "emission")
+            if f"Baked {c}" in nodes}
+
+
+def test_a_constant_roughness_metallic_emission_decal_bakes_its_rectangle_and_keeps_the_colour(scene, tmp_path):
+    obj, mat = normal_only_plane(scene)
+    assert stamp(size=1.0, use_roughness=True, roughness=0.1, use_metallic=True, metallic=1.0, use_emission=True,
+                 emission_color=(0, 0, 1)) == {"FINISHED"}
+    decal = obj.dgpc.decals[0]
+    assert decal.image is None and decal.aspect == 1.0  # no image: square
+    group_node = mat.node_tree.nodes["DGPC Decal " + decal.uid]
+    bsdf = principled(mat)
+    for name in ("Roughness", "Metallic"):
+        assert bsdf.inputs[name].links[0].from_node == group_node, name
+    assert "DGPC Ch Color Mix" not in group_node.node_tree.nodes  # the colour passes through
+    assert channels_warnings(obj) == []
+    assert bake(tmp_path) == {"FINISHED"}
+    images = baked_images(obj)
+    for uv in (CENTRE_UV, INSIDE_EDGE):  # the decal's values over its whole square
+        assert texel(images["roughness"], *uv)[0] == pytest.approx(0.1, abs=2 / 255), uv
+        assert texel(images["metallic"], *uv)[0] == pytest.approx(1.0, abs=2 / 255), uv
+        np.testing.assert_allclose(texel(images["emission"], *uv)[:3], (0, 0, 1), atol=2 / 255)
+    for uv in (AWAY_UV, OUTSIDE_EDGE):  # the asset's outside it
+        assert texel(images["roughness"], *uv)[0] == pytest.approx(0.8, abs=2 / 255), uv
+        assert texel(images["metallic"], *uv)[0] == pytest.approx(0.0, abs=2 / 255), uv
+        np.testing.assert_allclose(texel(images["emission"], *uv)[:3], (0, 0, 0), atol=2 / 255)
+    for uv in (CENTRE_UV, AWAY_UV):  # colour and normal untouched, under the decal too
+        np.testing.assert_allclose(texel(images["color"], *uv)[:3], (0, 1, 0), atol=2 / 255)
+        np.testing.assert_allclose(texel(images["normal"], *uv)[:3], (0.5, 0.5, 1.0), atol=4 / 255)
+
+
+def test_a_constant_roughness_decal_is_scaled_by_its_opacity(scene, tmp_path):
+    obj, mat = normal_only_plane(scene)
+    assert stamp(size=1.0, use_roughness=True, roughness=0.1, opacity=0.5) == {"FINISHED"}
+    assert bake(tmp_path, channels={"ROUGHNESS"}) == {"FINISHED"}
+    image = baked_images(obj)["roughness"]
+    assert texel(image, *CENTRE_UV)[0] == pytest.approx(0.8 + 0.5 * (0.1 - 0.8), abs=2 / 255)
+    assert texel(image, *OUTSIDE_EDGE)[0] == pytest.approx(0.8, abs=2 / 255)
+
+
+def test_a_roughness_image_without_a_colour_image_is_the_mask_by_its_alpha(scene, tmp_path):
+    obj, mat = normal_only_plane(scene)
+    wet = bpy.data.images.new("Wet", 8, 8, alpha=True)
+    wet.colorspace_settings.name = "Non-Color"
+    px = np.tile(np.array([0.1, 0.1, 0.1, 1.0], dtype=np.float32), (8, 8, 1))
+    px[:, 4:, 3] = 0.0  # the right half transparent: outside the mask
+    wet.pixels.foreach_set(px.ravel())
+    assert stamp(size=1.0, roughness_image="Wet") == {"FINISHED"}
+    inner = mat.node_tree.nodes["DGPC Decal " + obj.dgpc.decals[0].uid].node_tree.nodes
+    assert inner["Opacity"].inputs[0].links[0].from_node == inner["DGPC Ch Roughness"]
+    assert bake(tmp_path, channels={"COLOR", "ROUGHNESS"}) == {"FINISHED"}
+    images = baked_images(obj)
+    # Decal u = 0.25 (opaque) and 0.75 (transparent): asset u = 0.375 and 0.625.
+    assert texel(images["roughness"], 0.375, 0.5)[0] == pytest.approx(0.1, abs=2 / 255)
+    assert texel(images["roughness"], 0.625, 0.5)[0] == pytest.approx(0.8, abs=2 / 255)
+    np.testing.assert_allclose(texel(images["color"], 0.375, 0.5)[:3], (0, 1, 0), atol=2 / 255)
+
+
+def test_a_channel_only_decal_takes_the_shape_of_the_image_whose_alpha_is_its_mask(scene):
+    from dgpc_decal import channels
+
+    obj, _ = normal_only_plane(scene)
+    solid_image("Wide metal", (1, 1, 1, 1), width=8, height=4, data=True)
+    solid_image("Tall glow", (1, 1, 0, 1), width=4, height=8)
+    assert stamp(size=1.0, metallic_image="Wide metal", emission_image="Tall glow") == {"FINISHED"}
+    decal = obj.dgpc.decals[0]
+    assert channels.mask_image(decal).name == "Wide metal"  # the first of roughness, metallic, emission
+    assert decal.aspect == pytest.approx(2.0)  # the long side is the size
+    assert stamp(size=1.0, emission_image="Tall glow") == {"FINISHED"}
+    assert obj.dgpc.decals[1].aspect == pytest.approx(0.5)
+
+
+def test_a_roughness_given_in_the_panel_to_an_image_less_decal_shows_it(scene, tmp_path):
+    obj, mat = normal_only_plane(scene)
+    assert stamp(size=1.0) == {"FINISHED"}  # no image: UVs only, nothing in the material
+    assert not any(n.name.startswith("DGPC Decal ") for n in mat.node_tree.nodes)
+    decal = obj.dgpc.decals[0]
+    decal.use_roughness = True  # as the Channels panel's fields do
+    decal.roughness = 0.1
+    assert principled(mat).inputs["Roughness"].links[0].from_node.name.startswith("DGPC Decal ")
+    assert bake(tmp_path, channels={"COLOR", "ROUGHNESS"}) == {"FINISHED"}
+    images = baked_images(obj)
+    assert texel(images["roughness"], *CENTRE_UV)[0] == pytest.approx(0.1, abs=2 / 255)
+    assert texel(images["roughness"], *AWAY_UV)[0] == pytest.approx(0.8, abs=2 / 255)
+    np.testing.assert_allclose(texel(images["color"], *CENTRE_UV)[:3], (0, 1, 0), atol=2 / 255)
+
+
+def test_a_roughness_only_decal_on_another_material_is_reported(scene):
+    obj = grid_object(n=4, h=0.5, name="Diffuse")
+    mat = bpy.data.materials.new("Plain Diffuse")
+    from dgpc_decal import bl_compat
+
+    bl_compat.ensure_node_tree(mat)
+    tree = mat.node_tree
+    for node in list(tree.nodes):
+        if node.bl_idname == "ShaderNodeBsdfPrincipled":
+            tree.nodes.remove(node)
+    diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")
+    output = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    tree.links.new(diffuse.outputs[0], output.inputs["Surface"])
+    obj.data.materials.append(mat)
+    scene.cursor.location = (1.0, 1.0, 0.0)
+    assert stamp(size=1.0, use_roughness=True, roughness=0.1) == {"FINISHED"}
+    warnings = channels_warnings(obj)
+    assert len(warnings) == 1 and "'Plain Diffuse'" in warnings[0] and "roughness" in warnings[0]
+    assert "do not show on it: Decal 1" in warnings[0]
+
+
 # === The batch script: stamp, bake, export, read back
 
 
@@ -589,6 +704,36 @@ def test_command_line_stamps_a_normal_only_decal_and_bakes_it(scene, tmp_path):
                       "--bake-size", "32", "--bake-dir", str(tmp_path / "baked")])
     assert obj.dgpc.decals[0].image is None
     assert_normal_only_bake(obj, mat)
+
+
+def test_command_line_stamps_a_roughness_only_decal_and_bakes_it(scene, tmp_path):
+    stamp_decal = _stamp_decal_module()
+    obj = grid_object(n=8, h=0.25, name="Grid")
+    planar_uv(obj)
+    base_material(obj)
+    stamp_decal.main(["--object", "Grid", "--point", "1", "1", "0", "--size", "1", "--roughness", "0.1", "--bake",
+                      "--bake-size", "32", "--bake-dir", str(tmp_path / "baked")])
+    decal = obj.dgpc.decals[0]
+    assert decal.image is None and decal.use_roughness and decal.roughness == pytest.approx(0.1)
+    images = baked_images(obj)
+    for uv in (CENTRE_UV, INSIDE_EDGE):
+        assert texel(images["roughness"], *uv)[0] == pytest.approx(0.1, abs=2 / 255), uv
+    for uv in (AWAY_UV, OUTSIDE_EDGE):
+        assert texel(images["roughness"], *uv)[0] == pytest.approx(0.8, abs=2 / 255), uv
+    np.testing.assert_allclose(texel(images["color"], *CENTRE_UV)[:3], (0, 1, 0), atol=2 / 255)
+
+
+def test_a_bake_job_refuses_a_decal_without_an_image_or_a_channel(scene, tmp_path, capsys):
+    stamp_decal = _stamp_decal_module()
+    obj = grid_object(n=8, h=0.25, name="Grid")
+    planar_uv(obj)
+    base_material(obj)
+    with pytest.raises(SystemExit) as done:
+        stamp_decal.main(["--object", "Grid", "--point", "1", "1", "0", "--size", "1", "--bake",
+                          "--bake-dir", str(tmp_path / "baked")])
+    assert done.value.code == 1
+    assert "a decal without an image or a channel cannot be baked" in capsys.readouterr().err
+    assert len(obj.dgpc.decals) == 0
 
 
 def test_a_channel_edited_on_the_record_updates_the_material(scene):

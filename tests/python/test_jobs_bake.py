@@ -52,13 +52,24 @@ def test_bad_bake_and_channel_keys_name_the_key(job, message):
     assert message in str(error.value)
 
 
-def test_channels_need_the_colour_image_or_a_normal_map():
-    with pytest.raises(jobs.UsageError, match=r"decals\[0\]: 'roughness' needs 'image' or 'normal'"):
-        parse({"object": "A", "decals": [{"point": [0, 0, 0], "size": 1, "roughness": 0.2}]})
+def test_a_decal_entry_may_carry_channels_without_an_image_or_a_normal_map():
+    # A channel-only decal: a roughness, metallic or emission without "image" or "normal" (its mask: the
+    # alpha of its first PNG, else the decal's square).
+    job = parse({"object": "A", "decals": [{"point": [0, 0, 0], "size": 1, "roughness": 0.1},
+                                           {"point": [0, 0, 0], "size": 1, "uv_layer": "B", "metallic": "m.png",
+                                            "emission": "e.png"}]})[0]
+    wet, sign = job.decals
+    assert wet.image is None and wet.normal is None and wet.roughness == 0.1 and wet.has_channels
+    assert sign.image is None and (sign.metallic, sign.emission) == ("m.png", "e.png") and sign.has_channels
+    (single,) = parse({"object": "A", "point": [0, 0, 0], "size": 1, "metallic": 1})
+    assert single.decals[0].metallic == 1.0 and single.decals[0].image is None
     # A normal-only decal (its mask: the normal map's alpha), with or without other channels.
     job = parse({"object": "A", "decals": [{"point": [0, 0, 0], "size": 1, "normal": "n.png", "roughness": 0.2}]})[0]
     decal = job.decals[0]
     assert decal.image is None and decal.normal == "n.png" and decal.roughness == 0.2 and decal.has_channels
+    # The values are still checked.
+    with pytest.raises(jobs.UsageError, match=r"decals\[0\]: 'roughness' must be an image file or a number"):
+        parse({"object": "A", "decals": [{"point": [0, 0, 0], "size": 1, "roughness": -0.1}]})
 
 
 def test_two_jobs_may_not_export_one_file():
