@@ -19,6 +19,7 @@ import bpy
 import numpy as np
 
 from . import bake_logic, bl_compat, decal_logic
+from . import channels as channel_fields
 
 # Samples per texel. One is Cycles' texel centre, exactly (no jitter, no noise): every channel
 # is the value there, as an emission of a constant needs. More are jittered over the texel and
@@ -596,6 +597,8 @@ def bake_decals(obj, uv_map="", size=1024, margin=8, folder="//baked", channels=
                 if island is None and int(margin) > 0:
                     island = _island_texels(obj, uv_name, int(size), made)
                 for decal in on_top:
+                    if channel not in channel_fields.active_channels(decal):
+                        continue  # a channel the decal object does not carry: what is below shows
                     value, mask = _bake_object_decal(obj, decal, channel, uv_name, int(size), made, masks)
                     if island is not None:
                         value, mask = object_decal_margin(value, mask, island, int(size), int(margin))

@@ -298,7 +298,9 @@ def build_group_channels(group, decal) -> None:
 def object_material_channels(mat, decal, uv_layer: str) -> None:
     """A mesh-decal object's material (decal_material.decal_object_material): the channels
     straight into its own Principled BSDF, through the object's own UVs (the mask is its
-    Mix Shader over transparency)."""
+    Mix Shader over transparency: without a colour image, mask_image's alpha or the
+    rectangle). Such an object cannot pass the surface's colour through: its colour shows
+    its BSDF's own; the bake takes from it only the channels it carries."""
     tree = mat.node_tree
     nodes, links = tree.nodes, tree.links
     for node in [n for n in nodes if n.name.startswith(PREFIX)]:
@@ -308,6 +310,14 @@ def object_material_channels(mat, decal, uv_layer: str) -> None:
     if uv_node is None or shader is None:
         return
     uv = uv_node.outputs["UV"]
+    opacity = nodes.get("Opacity")
+    if decal.image is None and opacity is not None:
+        # No colour image: the mask is the alpha of mask_image (an own texture node of it), else
+        # the rectangle of the object's UVs in [0, 1]^2, as for a layer decal.
+        image = mask_image(decal)
+        mask = (_texture(nodes, links, uv, image, "Mask", image is not decal.emission_image).outputs["Alpha"]
+                if image is not None else _rectangle(nodes, links, uv))
+        links.new(mask, opacity.inputs[0])
     for name, use, value, image in (("Roughness", decal.use_roughness, decal.roughness, decal.roughness_image),
                                     ("Metallic", decal.use_metallic, decal.metallic, decal.metallic_image)):
         if image is not None:

@@ -528,6 +528,23 @@ def test_a_roughness_given_in_the_panel_to_an_image_less_decal_shows_it(scene, t
     np.testing.assert_allclose(texel(images["color"], *CENTRE_UV)[:3], (0, 1, 0), atol=2 / 255)
 
 
+def test_a_roughness_only_mesh_decal_object_bakes_its_roughness_and_nothing_else(scene, tmp_path):
+    obj, mat = normal_only_plane(scene)
+    assert stamp(size=1.0, use_roughness=True, roughness=0.1) == {"FINISHED"}
+    assert bpy.ops.dgpc.extract_decal("EXEC_DEFAULT", index=0) == {"FINISHED"}
+    decal = obj.dgpc.decals[0]
+    assert decal.kind == "OBJECT"
+    inner = decal.decal_object.data.materials[0].node_tree.nodes
+    assert inner["Opacity"].inputs[0].links[0].from_node.name == "DGPC Ch Rect Inside"  # its square, not the image's
+    assert bake(tmp_path, channels={"COLOR", "ROUGHNESS", "METALLIC"}) == {"FINISHED"}
+    images = baked_images(obj)
+    assert texel(images["roughness"], *CENTRE_UV)[0] == pytest.approx(0.1, abs=2 / 255)
+    assert texel(images["roughness"], *OUTSIDE_EDGE)[0] == pytest.approx(0.8, abs=2 / 255)
+    for uv in (CENTRE_UV, AWAY_UV):  # the channels it does not carry are the asset's
+        np.testing.assert_allclose(texel(images["color"], *uv)[:3], (0, 1, 0), atol=2 / 255)
+        assert texel(images["metallic"], *uv)[0] == pytest.approx(0.0, abs=2 / 255)
+
+
 def test_a_roughness_only_decal_on_another_material_is_reported(scene):
     obj = grid_object(n=4, h=0.5, name="Diffuse")
     mat = bpy.data.materials.new("Plain Diffuse")
