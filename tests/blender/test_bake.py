@@ -740,6 +740,36 @@ def test_command_line_stamps_a_roughness_only_decal_and_bakes_it(scene, tmp_path
     np.testing.assert_allclose(texel(images["color"], *CENTRE_UV)[:3], (0, 1, 0), atol=2 / 255)
 
 
+def test_a_jobs_file_stamps_a_roughness_and_metallic_decal_without_an_image_and_exports_it(scene, tmp_path):
+    import json
+
+    stamp_decal = _stamp_decal_module()
+    obj = grid_object(n=8, h=0.25, name="Grid")
+    planar_uv(obj)
+    base_material(obj)
+    blend = str(tmp_path / "grid.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=blend)
+    job = {"file": blend, "object": "Grid", "bake": True, "bake_size": 32, "export": str(tmp_path / "grid.glb"),
+           "decals": [{"point": [1, 1, 0], "size": 1, "roughness": 0.1, "metallic": 1}]}
+    (tmp_path / "jobs.json").write_text(json.dumps({"jobs": [job]}))
+    stamp_decal.main(["--batch", str(tmp_path / "jobs.json"), "--report", str(tmp_path / "report.json")])
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert report["failed"] == 0, report
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    import_glb(tmp_path / "grid.glb")
+    imported = next(o for o in bpy.context.scene.objects if o.type == "MESH")
+    bsdf = principled(imported.material_slots[0].material)
+    colour = bsdf.inputs["Base Color"].links[0].from_node
+    packed = bsdf.inputs["Roughness"].links[0].from_node
+    while packed.bl_idname != "ShaderNodeTexImage":
+        packed = packed.inputs[0].links[0].from_node
+    # The glTF's metallic-roughness texture (G roughness, B metallic): the decal's values under its centre.
+    np.testing.assert_allclose(texel(packed.image, *CENTRE_UV)[1:3], (0.1, 1.0), atol=3 / 255)
+    np.testing.assert_allclose(texel(packed.image, *AWAY_UV)[1:3], (0.8, 0.0), atol=3 / 255)
+    for uv in (CENTRE_UV, AWAY_UV):  # the colour is the asset's, under the decal too
+        np.testing.assert_allclose(texel(colour.image, *uv)[:3], (0, 1, 0), atol=3 / 255)
+
+
 def test_a_bake_job_refuses_a_decal_without_an_image_or_a_channel(scene, tmp_path, capsys):
     stamp_decal = _stamp_decal_module()
     obj = grid_object(n=8, h=0.25, name="Grid")
