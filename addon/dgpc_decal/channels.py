@@ -12,12 +12,13 @@ with f = mask x opacity, 0 outside the decal, so every channel passes through th
 The mask (mask_image) is the alpha of the decal's colour image; a decal without one takes
 the alpha of its normal map, else of its roughness, metallic or emission image (the
 first of them given, in that order), else (constants only) its rectangle itself: 1 where
-its UVs lie in [0, 1]^2, the clip of the colour path. Such decals leave the colour alone. A material whose surface output is a Principled BSDF gets the groups
-chained into that BSDF's inputs (after_restack), colour decals too; its shader input is
-then left alone. For any other material the group's Shader path (a Mix Shader over the
-material's shader) carries the decal, with its channels on the decal's own Principled
-BSDF, and material_warnings() names the channels that material cannot take into its own
-inputs.
+its UVs lie in [0, 1]^2, the clip of the colour path. Such decals leave the colour alone.
+
+A material whose surface output is a Principled BSDF gets the groups chained into that
+BSDF's inputs (after_restack), colour decals too; its shader input is then left alone.
+For any other material the group's Shader path (a Mix Shader over the material's shader)
+carries the decal, with its channels on the decal's own Principled BSDF, and
+material_warnings() names the channels that material cannot take into its own inputs.
 """
 
 import bpy
