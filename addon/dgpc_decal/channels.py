@@ -24,7 +24,7 @@ material_warnings() names the channels that material cannot take into its own in
 import bpy
 from bpy.props import BoolProperty, FloatProperty, FloatVectorProperty, PointerProperty
 
-from . import bl_compat
+from . import bl_compat, material
 
 CHANNELS = ("COLOR", "NORMAL", "ROUGHNESS", "METALLIC", "EMISSION")
 # Group socket name, socket type, Principled input (None: per version, see principled_input).
@@ -503,6 +503,7 @@ def operator_settings(op) -> dict:
                 image = bpy.data.images.get(value)
                 if image is None:
                     raise ValueError(f"{key}: there is no image named '{value}' in this file")
+                material.check_readable(image, value)
                 value = image
             else:
                 value = None

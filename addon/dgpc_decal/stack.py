@@ -390,7 +390,9 @@ def place(obj, decal, wm: WorldMesh, source: dict | None = None, occupied_by_lay
     if decal.user_layer:  # refused names are refused before anything is written
         names = stamping.attribute_names(decal.uv_layer)
         bl_mesh.check_names(obj.data, decal.uv_layer, names[0] if decal.write_colors else None, names[1:])
-        if decal.image is not None:  # its material's UV Map node must be able to read the layer
+        from . import channels
+
+        if channels.shows(decal):  # its material's UV Map node must be able to read the layer
             material.check_uv_layer(decal.uv_layer)
     if before_write is not None:
         before_write()

@@ -47,6 +47,25 @@ def test_a_file_that_is_not_an_image_is_refused(scene, tmp_path):
     assert set(bpy.data.images.keys()) == before  # the failed load's 0 x 0 image is gone again
 
 
+def test_a_channel_image_without_pixels_is_refused(scene, tmp_path):
+    obj = grid_object(n=2)
+    bad = tmp_path / "rough.png"
+    bad.write_text("x")
+    image = bpy.data.images.load(str(bad))  # Blender makes a 0 x 0 image of it
+    image.use_fake_user = True
+    with pytest.raises(RuntimeError, match="cannot read image 'rough.png'"):
+        stamp(size=1.0, use_roughness=True, roughness_image=image.name)
+    assert untouched(obj.data) and len(obj.dgpc.decals) == 0
+
+
+def test_a_channel_decal_needs_a_layer_name_its_uv_map_node_can_read(scene):
+    obj = grid_object(n=2)
+    long_name = "L" * 64  # a UV Map node keeps 63 bytes
+    with pytest.raises(RuntimeError, match="is 64 bytes long"):
+        stamp(size=1.0, uv_layer=long_name, use_roughness=True, roughness=0.1)
+    assert long_name not in obj.data.uv_layers and len(obj.dgpc.decals) == 0
+
+
 def test_no_vertex_selected(scene):
     obj = grid_object(n=2)
     for v in obj.data.vertices:
