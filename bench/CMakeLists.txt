@@ -16,3 +16,10 @@ add_executable(dgpc_bench_place bench_place.cpp)
 target_link_libraries(dgpc_bench_place PRIVATE dgpc)
 set_target_properties(dgpc_bench_place PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_options(dgpc_bench_place PRIVATE -Wall -Wextra)
+
+# A radius query at places the solver has not visited versus the same places
+# again (issue 8 item 5): the cost of building the fan records.
+add_executable(dgpc_bench_fresh bench_fresh.cpp)
+target_link_libraries(dgpc_bench_fresh PRIVATE dgpc)
+set_target_properties(dgpc_bench_fresh PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_compile_options(dgpc_bench_fresh PRIVATE -Wall -Wextra)

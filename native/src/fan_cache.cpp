@@ -1,16 +1,96 @@
 #include "dgpc/detail/fan_cache.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <new>
 
 #include <glm/geometric.hpp>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace dgpc::detail {
+
+namespace {
+
+constexpr size_t kLine = 64;
+
+unsigned char* allocate_aligned(size_t bytes) {
+  return static_cast<unsigned char*>(::operator new(bytes, std::align_val_t{kLine}));
+}
+void free_aligned(unsigned char* p) { ::operator delete(p, std::align_val_t{kLine}); }
+
+// A block of `bytes` (a multiple of 2 MiB). On Linux it is asked for as
+// transparent huge pages: a query's first visit writes some 20 MB of records,
+// and in 4 KiB pages their page faults cost about as much as the records' arithmetic.
+unsigned char* allocate_block(size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  const size_t align = size_t{2} << 20;
+  void* raw = mmap(nullptr, bytes + align, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED) throw std::bad_alloc();
+  const auto begin = reinterpret_cast<std::uintptr_t>(raw);
+  const std::uintptr_t aligned = (begin + align - 1) & ~(std::uintptr_t{align} - 1);
+  if (aligned > begin) munmap(raw, aligned - begin);
+  if (aligned + bytes < begin + bytes + align) munmap(reinterpret_cast<void*>(aligned + bytes), begin + align - aligned);
+  madvise(reinterpret_cast<void*>(aligned), bytes, MADV_HUGEPAGE);  // a hint: without it, 4 KiB pages
+  return reinterpret_cast<unsigned char*>(aligned);
+#else
+  return allocate_aligned(bytes);
+#endif
+}
+void free_block(unsigned char* p, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  munmap(p, bytes);
+#else
+  (void)bytes;
+  free_aligned(p);
+#endif
+}
+
+}  // namespace
+
+FanCache::~FanCache() {
+  for (const Block& b : blocks_) free_block(b.data, b.bytes);
+  for (const Block& b : large_) free_aligned(b.data);
+}
+
+unsigned char* FanCache::allocate(size_t bytes) {
+  bytes = (bytes + kLine - 1) / kLine * kLine;
+  live_ += bytes;
+  if (bytes > kBlockBytes) {
+    large_.push_back({allocate_aligned(bytes), bytes});
+    return large_.back().data;
+  }
+  if (blocks_.empty() || used_ + bytes > kBlockBytes) {
+    if (!blocks_.empty()) ++current_;
+    if (current_ == blocks_.size()) {
+      blocks_.reserve(blocks_.size() + 1);  // no leak if push_back throws
+      blocks_.push_back({allocate_block(kBlockBytes), kBlockBytes});
+    }
+    used_ = 0;
+  }
+  unsigned char* p = blocks_[current_].data + used_;
+  used_ += bytes;
+  return p;
+}
+
+void FanCache::drop_all() {
+  std::fill(entries_.begin(), entries_.end(), Entry{});
+  for (const Block& b : large_) free_aligned(b.data);
+  large_.clear();
+  current_ = 0;
+  used_ = 0;
+  live_ = 0;
+  stale_ = 0;
+}
 
 void FanCache::build(int node, Entry& e) {
   const Mesh& m = mesh_;
-  e.tri_begin = static_cast<int>(triangles_.size());
-  e.quad_begin = static_cast<int>(quads_.size());
-  e.poly_begin = static_cast<int>(polygons_.size());
+  triangles_.clear();
+  quads_.clear();
+  polygons_.clear();
   const glm::dvec3& p = m.internal_node_position(node);
   for (const int* it = m.node_corners_begin(node); it < m.node_corners_end(node); ++it) {
     const int c = *it;
@@ -47,14 +127,25 @@ void FanCache::build(int node, Entry& e) {
     polygons_.push_back(m.face_size(f) - 1);
     for (int w = onext(c); w != c; w = onext(w)) polygons_.push_back(m.corner_node(w));
   }
-  e.tri_count = static_cast<int>(triangles_.size()) - e.tri_begin;
-  e.quad_count = static_cast<int>(quads_.size()) - e.quad_begin;
-  e.poly_count = static_cast<int>(polygons_.size()) - e.poly_begin;
+  Entry built;
+  built.quad_count = static_cast<int>(quads_.size());
+  built.tri_count = static_cast<int>(triangles_.size());
+  built.poly_count = static_cast<int>(polygons_.size());
+  unsigned char* run = allocate(record_bytes(built));
+  unsigned char* at = run;
+  const size_t quad_bytes = sizeof(FanQuad) * quads_.size(), tri_bytes = sizeof(FanTriangle) * triangles_.size();
+  if (quad_bytes) std::memcpy(at, quads_.data(), quad_bytes);
+  at += quad_bytes;
+  if (tri_bytes) std::memcpy(at, triangles_.data(), tri_bytes);
+  at += tri_bytes;
+  if (!polygons_.empty()) std::memcpy(at, polygons_.data(), sizeof(int) * polygons_.size());
+  built.run = run;
+  e = built;
 }
 
 // A moved vertex changes the records of every node on its faces. Dropped records
-// stay in the arrays until they outnumber the live ones; then all are dropped
-// and rebuilt lazily, so the arrays stay within twice what is in use.
+// stay in the blocks until they outnumber the live ones; then all are dropped
+// and rebuilt lazily (in the same blocks), so the blocks stay within twice what is in use.
 void FanCache::sync_moved() {
   const Mesh& m = mesh_;
   moved_scratch_.clear();
@@ -65,21 +156,14 @@ void FanCache::sync_moved() {
         const int f = m.corner_face(*c);
         for (int w = m.face_begin(f); w < m.face_end(f); ++w) {
           Entry& e = entries_[m.corner_node(w)];
-          if (e.tri_begin < 0) continue;
-          stale_ += static_cast<size_t>(e.tri_count + e.quad_count) + static_cast<size_t>(e.poly_count) / 4;
+          if (!e.run) continue;
+          stale_ += (record_bytes(e) + 63) / 64 * 64;  // as allocate() pads it
           e = Entry{};
         }
       }
-    const size_t live = triangles_.size() + quads_.size() + polygons_.size() / 4;
-    dropped_all = stale_ > (size_t{1} << 15) && 2 * stale_ > live;
+    dropped_all = stale_ > kBlockBytes && 2 * stale_ > live_;
   }
-  if (dropped_all) {
-    std::fill(entries_.begin(), entries_.end(), Entry{});
-    triangles_.clear();
-    quads_.clear();
-    polygons_.clear();
-    stale_ = 0;
-  }
+  if (dropped_all) drop_all();
   revision_ = m.geometry_revision();
 }
 

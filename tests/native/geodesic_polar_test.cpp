@@ -719,3 +719,54 @@ TEST(Snapping, FacePointsNearVerticesAndEdgesSnapRelatively) {
 
 }  // namespace
 }  // namespace dgpc::test
+
+namespace dgpc::test {
+namespace {
+
+// A node whose fan records are longer than one of the fan cache's blocks (2 MiB:
+// here 50,000 triangles) gets a run of its own; reused by a second query, and
+// dropped and rebuilt when Mesh::update_positions moves it. A planar fan: every
+// rim vertex lies at distance exactly the radius, at its polar angle.
+TEST(FanCache, FanLongerThanABlockIsExactReusedAndRefreshed) {
+  const int n = 50000;
+  const double kTwoPi = 6.283185307179586;
+  Arrays a;
+  a.positions.push_back(glm::dvec3(0.0));
+  for (int k = 0; k < n; ++k) a.positions.push_back(glm::dvec3(std::cos(kTwoPi * k / n), std::sin(kTwoPi * k / n), 0.0));
+  a.face_offsets.push_back(0);
+  for (int k = 0; k < n; ++k) {
+    a.face_vertices.insert(a.face_vertices.end(), {0, 1 + k, 1 + (k + 1) % n});
+    a.face_offsets.push_back(static_cast<int>(a.face_vertices.size()));
+  }
+  Mesh mesh = make_mesh(a);
+  GeodesicPolarSolver solver(mesh);
+  const auto expect_rim_at = [&](const PolarCoordinates& pc, double radius) {
+    ASSERT_EQ(pc.vertices.size(), static_cast<size_t>(n + 1));
+    for (size_t e = 0; e < pc.vertices.size(); ++e) {
+      const int v = pc.vertices[e];
+      if (v == 0) {
+        EXPECT_EQ(pc.distance[e], 0.0);
+        continue;
+      }
+      EXPECT_NEAR(pc.distance[e], radius, 1e-12 * radius) << "vertex " << v;
+      EXPECT_NEAR(pc.angle[e], kTwoPi * (v - 1) / n, 1e-9) << "vertex " << v;
+    }
+  };
+  const PolarCoordinates first = solver.compute(Source::at_vertex(0));
+  expect_rim_at(first, 1.0);
+  const PolarCoordinates again = solver.compute(Source::at_vertex(0));
+  EXPECT_EQ(again.vertices, first.vertices);
+  EXPECT_EQ(again.distance, first.distance);
+  EXPECT_EQ(again.angle, first.angle);
+  std::vector<int> all(a.positions.size());
+  std::vector<glm::dvec3> doubled(a.positions.size());
+  for (size_t v = 0; v < all.size(); ++v) {
+    all[v] = static_cast<int>(v);
+    doubled[v] = 2.0 * a.positions[v];
+  }
+  mesh.update_positions(all, doubled);
+  expect_rim_at(solver.compute(Source::at_vertex(0)), 2.0);
+}
+
+}  // namespace
+}  // namespace dgpc::test

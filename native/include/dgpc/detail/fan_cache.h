@@ -6,6 +6,8 @@
 // or square roots are read for them afterwards. Building lazily keeps the Mesh
 // cheap to construct and a local query's cost proportional to what it touches.
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -42,6 +44,10 @@ class FanCache {
  public:
   explicit FanCache(const Mesh& mesh)
       : mesh_(mesh), entries_(mesh.n_nodes()), revision_(mesh.geometry_revision()) {}
+  FanCache(const FanCache&) = delete;             // entries point into this cache's blocks
+  FanCache& operator=(const FanCache&) = delete;
+  FanCache(FanCache&&) = default;                 // the blocks move, the pointers stay valid
+  ~FanCache();
 
   /// Drops the records of nodes whose faces moved since the last call
   /// (Mesh::update_positions); call at the start of each query.
@@ -58,53 +64,70 @@ class FanCache {
     const int* poly_end;    // split (non-convex) faces: a negative first entry, see is_split_record below
   };
 
-  /// The node's fan, built on first use. Pointers stay valid until the next build.
+  /// The node's fan, built on first use. Pointers stay valid until the records
+  /// are dropped (sync after Mesh::update_positions).
   Span get(int node) {
     Entry& e = entries_[node];
-    if (e.tri_begin < 0) build(node, e);
-    return {triangles_.data() + e.tri_begin, triangles_.data() + e.tri_begin + e.tri_count,
-            quads_.data() + e.quad_begin,    quads_.data() + e.quad_begin + e.quad_count,
-            polygons_.data() + e.poly_begin, polygons_.data() + e.poly_begin + e.poly_count};
+    if (!e.run) build(node, e);
+    const FanQuad* q = reinterpret_cast<const FanQuad*>(e.run);
+    const FanTriangle* t = reinterpret_cast<const FanTriangle*>(q + e.quad_count);
+    const int* r = reinterpret_cast<const int*>(t + e.tri_count);
+    return {t, t + e.tri_count, q, q + e.quad_count, r, r + e.poly_count};
   }
 
   /// Start loading where a node's fan is recorded (a hint only).
   void prefetch_entry(int node) const { __builtin_prefetch(&entries_[node]); }
 
-  /// Start loading a node's fan if it is already built (a hint only).
+  /// Start loading a node's fan if it is already built (a hint only): its first
+  /// 11 cache lines, which hold four quads or six triangles.
   void prefetch(int node) const {
     const Entry& e = entries_[node];
-    if (e.tri_begin < 0) return;
-    if (e.tri_count > 0) {  // else triangles_ may be empty, its data() null
-      const char* p = reinterpret_cast<const char*>(triangles_.data() + e.tri_begin);
-      for (int line = 0; line < 4; ++line) __builtin_prefetch(p + 64 * line);
-    }
-    if (e.quad_count == 0) return;
-    const char* q = reinterpret_cast<const char*>(quads_.data() + e.quad_begin);
-    for (int line = 0; line < 7; ++line) __builtin_prefetch(q + 64 * line);
+    if (!e.run) return;
+    const size_t lines = std::min<size_t>(11, (record_bytes(e) + 63) / 64);
+    for (size_t line = 0; line < lines; ++line) __builtin_prefetch(e.run + 64 * line);
   }
 
  private:
+  // A node's records are one run in a block: its quads, then its triangles, then
+  // its polygon entries, starting on a cache line.
   struct Entry {
-    int tri_begin = -1;
-    int tri_count = 0;
-    int quad_begin = 0;
+    const unsigned char* run = nullptr;  // null: not built
     int quad_count = 0;
-    int poly_begin = 0;
+    int tri_count = 0;
     int poly_count = 0;
   };
+  // Blocks of kBlockBytes are kept when all records are dropped and filled again;
+  // a run longer than a block (a node of very high valence) gets a block of its own.
+  struct Block {
+    unsigned char* data = nullptr;
+    size_t bytes = 0;
+  };
+  static constexpr size_t kBlockBytes = size_t{2} << 20;
 
+  static size_t record_bytes(const Entry& e) {
+    return sizeof(FanQuad) * static_cast<size_t>(e.quad_count) + sizeof(FanTriangle) * static_cast<size_t>(e.tri_count) +
+           sizeof(int) * static_cast<size_t>(e.poly_count);
+  }
   void build(int node, Entry& e);
   void sync_moved();
   void build_split(int c, const FaceSplit& split, bool flip);
+  unsigned char* allocate(size_t bytes);
+  void drop_all();
 
   const Mesh& mesh_;
   std::vector<Entry> entries_;
+  std::vector<Block> blocks_;      // blocks_[0 .. current_] hold records; later ones are spare
+  std::vector<Block> large_;       // runs longer than a block
+  size_t current_ = 0;             // block being filled (when blocks_ is not empty)
+  size_t used_ = 0;                // bytes used in it
+  size_t live_ = 0;                // bytes of records since the last drop_all
+  size_t stale_ = 0;               // bytes of dropped records still in the blocks
+  std::uint64_t revision_ = 0;     // mesh geometry the records describe
+  std::vector<int> moved_scratch_;
+  // One node's records while it is built, before they are copied into its run.
   std::vector<FanTriangle> triangles_;
   std::vector<FanQuad> quads_;
   std::vector<int> polygons_;
-  std::uint64_t revision_ = 0;     // mesh geometry the records describe
-  size_t stale_ = 0;               // records of dropped entries still in the arrays
-  std::vector<int> moved_scratch_;
 };
 
 /// A face split into convex pieces (Mesh::face_split) takes one record in the
