@@ -1,15 +1,10 @@
 #include "dgpc/detail/fan_cache.h"
 
 #include <algorithm>
-#include <cstdint>
 #include <cstring>
 #include <new>
 
 #include <glm/geometric.hpp>
-
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
 namespace dgpc::detail {
 
@@ -22,37 +17,10 @@ unsigned char* allocate_aligned(size_t bytes) {
 }
 void free_aligned(unsigned char* p) { ::operator delete(p, std::align_val_t{kLine}); }
 
-// A block of `bytes` (a multiple of 2 MiB). On Linux it is asked for as
-// transparent huge pages: a query's first visit writes some 20 MB of records,
-// and in 4 KiB pages their page faults cost about as much as the records' arithmetic.
-unsigned char* allocate_block(size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  const size_t align = size_t{2} << 20;
-  void* raw = mmap(nullptr, bytes + align, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (raw == MAP_FAILED) throw std::bad_alloc();
-  const auto begin = reinterpret_cast<std::uintptr_t>(raw);
-  const std::uintptr_t aligned = (begin + align - 1) & ~(std::uintptr_t{align} - 1);
-  if (aligned > begin) munmap(raw, aligned - begin);
-  if (aligned + bytes < begin + bytes + align) munmap(reinterpret_cast<void*>(aligned + bytes), begin + align - aligned);
-  madvise(reinterpret_cast<void*>(aligned), bytes, MADV_HUGEPAGE);  // a hint: without it, 4 KiB pages
-  return reinterpret_cast<unsigned char*>(aligned);
-#else
-  return allocate_aligned(bytes);
-#endif
-}
-void free_block(unsigned char* p, size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  munmap(p, bytes);
-#else
-  (void)bytes;
-  free_aligned(p);
-#endif
-}
-
 }  // namespace
 
 FanCache::~FanCache() {
-  for (const Block& b : blocks_) free_block(b.data, b.bytes);
+  for (const Block& b : blocks_) free_aligned(b.data);
   for (const Block& b : large_) free_aligned(b.data);
 }
 
@@ -67,7 +35,7 @@ unsigned char* FanCache::allocate(size_t bytes) {
     if (!blocks_.empty()) ++current_;
     if (current_ == blocks_.size()) {
       blocks_.reserve(blocks_.size() + 1);  // no leak if push_back throws
-      blocks_.push_back({allocate_block(kBlockBytes), kBlockBytes});
+      blocks_.push_back({allocate_aligned(kBlockBytes), kBlockBytes});
     }
     used_ = 0;
   }
