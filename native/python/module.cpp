@@ -47,6 +47,13 @@ py::array_t<double> vec3_array(const glm::dvec3& v) {
 // others for the conversion. Anything else takes the checked conversions.
 struct RawMeshInput {
   py::array positions, offsets, corners;  // held: the pointers below stay valid
+  // Read from the arrays while the GIL is held (pybind11's accessors may make new
+  // references, e.g. itemsize() through dtype()); build() reads only these.
+  const void* xyz_data = nullptr;
+  bool xyz_float = false;
+  size_t n_xyz = 0, n_offsets = 0, n_corners = 0;
+  const std::int32_t* offsets_data = nullptr;
+  const std::int32_t* corners_data = nullptr;
 
   static bool plain(const py::array& a) {  // C-contiguous and aligned (dtype().is() means native byte order)
     constexpr int kAligned = py::detail::npy_api::NPY_ARRAY_ALIGNED_;
@@ -65,24 +72,29 @@ struct RawMeshInput {
     const bool floats = xyz.dtype().is(py::dtype::of<float>()) || xyz.dtype().is(py::dtype::of<double>());
     if (!floats || xyz.ndim() != 2 || xyz.shape(1) != 3 || !plain(xyz)) return std::nullopt;
     if (!plain_int32(in.offsets) || !plain_int32(in.corners)) return std::nullopt;
+    in.xyz_data = xyz.data();
+    in.xyz_float = xyz.itemsize() == sizeof(float);
+    in.n_xyz = static_cast<size_t>(xyz.shape(0));
+    in.offsets_data = static_cast<const std::int32_t*>(in.offsets.data());
+    in.n_offsets = static_cast<size_t>(in.offsets.shape(0));
+    in.corners_data = static_cast<const std::int32_t*>(in.corners.data());
+    in.n_corners = static_cast<size_t>(in.corners.shape(0));
     return in;
   }
 
   // Call with the GIL released.
   dgpc::Mesh build(bool strict) const {
-    const size_t n = static_cast<size_t>(positions.shape(0));
+    const size_t n = n_xyz;
     std::vector<glm::dvec3> xyz(n);
-    if (positions.itemsize() == sizeof(float)) {
-      const float* d = static_cast<const float*>(positions.data());
+    if (xyz_float) {
+      const float* d = static_cast<const float*>(xyz_data);
       for (size_t v = 0; v < n; ++v) xyz[v] = {d[3 * v], d[3 * v + 1], d[3 * v + 2]};
     } else {
-      const double* d = static_cast<const double*>(positions.data());
+      const double* d = static_cast<const double*>(xyz_data);
       for (size_t v = 0; v < n; ++v) xyz[v] = {d[3 * v], d[3 * v + 1], d[3 * v + 2]};
     }
-    const auto* ob = static_cast<const std::int32_t*>(offsets.data());
-    const auto* cb = static_cast<const std::int32_t*>(corners.data());
-    std::vector<int> face_offsets(ob, ob + offsets.shape(0));
-    std::vector<int> face_vertices(cb, cb + corners.shape(0));
+    std::vector<int> face_offsets(offsets_data, offsets_data + n_offsets);
+    std::vector<int> face_vertices(corners_data, corners_data + n_corners);
     return dgpc::Mesh(std::move(xyz), std::move(face_offsets), std::move(face_vertices), dgpc::MeshOptions{strict});
   }
 };
