@@ -16,7 +16,6 @@ stack of three decals in Material Preview. Exits 0 when every check passed, else
 import math
 import os
 import sys
-import traceback
 
 import bpy
 
@@ -34,56 +33,8 @@ import addon_utils  # noqa: E402
 import numpy as np  # noqa: E402
 from mathutils import Quaternion, Vector  # noqa: E402
 
+from gui_support import check, drive, install_zip, override, pixel_of, screenshot, send, view3d  # noqa: E402
 from test_stack import mesh_bytes  # noqa: E402  (the same byte-for-byte snapshot as the background tests)
-
-checks = []
-
-
-def check(name, ok, detail=""):
-    checks.append((name, bool(ok), detail))
-    print(f"gui_place: {'ok  ' if ok else 'FAIL'} {name} {detail}", flush=True)
-
-
-def view3d():
-    window = bpy.context.window_manager.windows[0]
-    area = max((a for a in window.screen.areas if a.type == "VIEW_3D"), key=lambda a: a.width * a.height)
-    region = next(r for r in area.regions if r.type == "WINDOW")
-    return window, area, region
-
-
-def override():
-    window, area, region = view3d()
-    return bpy.context.temp_override(window=window, area=area, region=region, screen=window.screen)
-
-
-def pixel_of(point):
-    """Window pixel of a world point in the 3D View."""
-    from bpy_extras import view3d_utils
-
-    window, area, region = view3d()
-    xy = view3d_utils.location_3d_to_region_2d(region, area.spaces.active.region_3d, Vector(point))
-    return int(round(region.x + xy.x)), int(round(region.y + xy.y))
-
-
-def send(kind, value="NOTHING", x=None, y=None, **mods):
-    window = bpy.context.window_manager.windows[0]
-    if x is None:
-        x, y = send.last
-    send.last = (x, y)
-    window.event_simulate(type=kind, value=value, x=x, y=y, **mods)
-
-
-send.last = (0, 0)
-
-
-def screenshot(name):
-    if not SHOTS:
-        return
-    os.makedirs(SHOTS, exist_ok=True)
-    window, area, region = view3d()
-    with bpy.context.temp_override(window=window, area=area, screen=window.screen):
-        bpy.ops.screen.screenshot(filepath=os.path.join(SHOTS, name))
-
 
 def pattern(name, colour, size=64):
     """An image with a coloured body, a white frame and a dark arrow pointing up (+v)."""
@@ -150,7 +101,7 @@ def run():
     for _ in range(3):
         send("WHEELDOWNMOUSE", "PRESS", sidebar.x + sidebar.width - 8, sidebar.y + sidebar.height // 2, ctrl=True)
         yield 0.2
-    screenshot("gui_panel.png")
+    screenshot(SHOTS, "gui_panel.png")
 
     # === Place: the preview follows the mouse
     bpy.ops.ed.undo_push(message="start")
@@ -190,7 +141,7 @@ def run():
     check("shift gives fine steps", abs(place.ACTIVE.rotation - math.radians(16)) < 1e-9, f"{place.ACTIVE.rotation}")
     send("MOUSEMOVE", "NOTHING", *pixel_of(targets[1]))
     yield 1.0
-    screenshot("gui_live_preview.png")
+    screenshot(SHOTS, "gui_live_preview.png")
 
     # === A click on empty space does nothing and says so
     empty = (region.x + 15, region.y + 15)
@@ -342,44 +293,22 @@ def suzanne_stack():
         if k >= 10 and (running is None or not running("SHADER_COMPILATION")):
             break
     yield 3.0
-    screenshot("gui_stack_material_preview.png")
+    screenshot(SHOTS, "gui_stack_material_preview.png")
     with override():
         bpy.ops.dgpc.place_decal("INVOKE_DEFAULT")
     yield 0.2
     send("MOUSEMOVE", "NOTHING", *pixel_of((0.2, -0.95, -0.2)))
     yield 3.0
-    screenshot("gui_live_preview_suzanne.png")
+    screenshot(SHOTS, "gui_live_preview_suzanne.png")
     send("ESC", "PRESS")
     yield 0.2
 
 
-def driver():
-    gen = None
-
-    def tick():
-        nonlocal gen
-        try:
-            if gen is None:
-                if ADDON_ZIP:
-                    user = os.environ.get("BLENDER_USER_SCRIPTS", "")
-                    if not user.startswith(os.path.dirname(os.path.dirname(ADDON_ZIP))):
-                        print("gui_place: DGPC_ADDON_ZIP needs BLENDER_USER_SCRIPTS inside the build folder", flush=True)
-                        os._exit(1)
-                    result = bpy.ops.preferences.addon_install(filepath=ADDON_ZIP, overwrite=True)
-                    check("installed from the zip", result == {"FINISHED"}, ADDON_ZIP)
-                addon_utils.enable("dgpc_decal", default_set=False)
-                check("add-on enabled", hasattr(bpy.ops.dgpc, "place_decal"))
-                gen = run()
-            return next(gen)
-        except StopIteration:
-            failed = [c for c in checks if not c[1]]
-            print(f"gui_place: {len(checks) - len(failed)} of {len(checks)} checks passed", flush=True)
-            os._exit(1 if failed or not checks else 0)
-        except Exception:  # noqa: BLE001
-            traceback.print_exc()
-            os._exit(1)
-
-    return tick
+def start():
+    if ADDON_ZIP:
+        install_zip(ADDON_ZIP)
+    addon_utils.enable("dgpc_decal", default_set=False)
+    check("add-on enabled", hasattr(bpy.ops.dgpc, "place_decal"))
 
 
-bpy.app.timers.register(driver(), first_interval=1.0, persistent=True)
+drive("gui_place", start, run)

@@ -12,7 +12,6 @@ DGPC_ADDON_PATH names the built add-on folder. Exits 0 when every check passed, 
 
 import os
 import sys
-import traceback
 
 import bpy
 
@@ -24,40 +23,8 @@ import addon_utils  # noqa: E402
 from mathutils import Quaternion  # noqa: E402
 
 import numpy as np  # noqa: E402
-from mathutils import Vector  # noqa: E402
+from gui_support import check, drive, override, pixel_of, screenshot, send, view3d  # noqa: E402
 from test_stack import mesh_bytes  # noqa: E402
-
-checks = []
-
-
-def view3d():
-    window = bpy.context.window_manager.windows[0]
-    area = max((a for a in window.screen.areas if a.type == "VIEW_3D"), key=lambda a: a.width * a.height)
-    return window, area, next(r for r in area.regions if r.type == "WINDOW")
-
-
-def override():
-    window, area, region = view3d()
-    return bpy.context.temp_override(window=window, area=area, region=region, screen=window.screen)
-
-
-def pixel_of(point):
-    from bpy_extras import view3d_utils
-
-    window, area, region = view3d()
-    xy = view3d_utils.location_3d_to_region_2d(region, area.spaces.active.region_3d, Vector(point))
-    return int(round(region.x + xy.x)), int(round(region.y + xy.y))
-
-
-def send(kind, value="NOTHING", x=None, y=None, **mods):
-    if x is None:
-        x, y = send.last
-    send.last = (x, y)
-    bpy.context.window_manager.windows[0].event_simulate(type=kind, value=value, x=x, y=y, **mods)
-
-
-send.last = (0, 0)
-
 
 def pattern(name, colour, size=32):
     img = np.zeros((size, size, 4), dtype=np.float32)
@@ -67,11 +34,6 @@ def pattern(name, colour, size=32):
     image.pixels.foreach_set(img.ravel())
     image.pack()
     return image
-
-
-def check(name, ok, detail=""):
-    checks.append((name, bool(ok), detail))
-    print(f"gui_review: {'ok  ' if ok else 'FAIL'} {name} {detail}", flush=True)
 
 
 def state():
@@ -294,9 +256,7 @@ def run():
             send("WHEELDOWNMOUSE", "PRESS", sidebar.x + sidebar.width - 8, sidebar.y + sidebar.height // 2, ctrl=True)
             yield 0.2
         yield 1.0
-        os.makedirs(SHOTS, exist_ok=True)
-        with bpy.context.temp_override(window=window, area=area, screen=window.screen):
-            bpy.ops.screen.screenshot(filepath=os.path.join(SHOTS, "gui_review_warnings.png"))
+        screenshot(SHOTS, "gui_review_warnings.png")
         plane.modifiers.remove(plane.modifiers[0])
         bpy.ops.ed.undo_push(message="no modifier")
     yield from undoable("make_single_user", op("make_single_user"))
@@ -319,32 +279,12 @@ def run():
         send("WHEELDOWNMOUSE", "PRESS", sidebar.x + sidebar.width - 8, sidebar.y + sidebar.height // 2, ctrl=True)
         yield 0.2
     yield 1.0
-    if SHOTS:
-        os.makedirs(SHOTS, exist_ok=True)
-        with bpy.context.temp_override(window=window, area=area, screen=window.screen):
-            bpy.ops.screen.screenshot(filepath=os.path.join(SHOTS, "gui_review_panel.png"))
+    screenshot(SHOTS, "gui_review_panel.png")
 
 
-def driver():
-    gen = None
-
-    def tick():
-        nonlocal gen
-        try:
-            if gen is None:
-                addon_utils.enable("dgpc_decal", default_set=False)
-                check("add-on enabled", hasattr(bpy.ops.dgpc, "stamp_decal"))
-                gen = run()
-            return next(gen)
-        except StopIteration:
-            failed = [c for c in checks if not c[1]]
-            print(f"gui_review: {len(checks) - len(failed)} of {len(checks)} checks passed", flush=True)
-            os._exit(1 if failed or not checks else 0)
-        except Exception:  # noqa: BLE001
-            traceback.print_exc()
-            os._exit(1)
-
-    return tick
+def start():
+    addon_utils.enable("dgpc_decal", default_set=False)
+    check("add-on enabled", hasattr(bpy.ops.dgpc, "stamp_decal"))
 
 
-bpy.app.timers.register(driver(), first_interval=1.0, persistent=True)
+drive("gui_review", start, run)

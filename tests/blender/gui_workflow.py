@@ -21,7 +21,6 @@ import os
 import shutil
 import sys
 import tempfile
-import traceback
 
 import bpy
 
@@ -35,9 +34,9 @@ import numpy as np  # noqa: E402
 from mathutils import Quaternion, Vector  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from gui_support import check, drive, install_zip, override, pixel_of, send, view3d  # noqa: E402
 from test_stack import chain  # noqa: E402  (the material's decal chain, read as the background tests read it)
 
-checks = []
 WORK = tempfile.mkdtemp(prefix="dgpc_gui_workflow_")
 
 # (name, colour, world point the mouse goes to) of the three decals, seen from the front.
@@ -47,32 +46,6 @@ DECALS = (("Red", (1.0, 0.0, 0.0), (0.0, -0.9, 0.55)),
           ("Blue", (0.0, 0.0, 1.0), (-0.55, -0.8, 0.05)))
 SIZE = 0.3
 EDITED = (0.0, -1.0, -0.35)  # where the edit moves Blue (below the nose)
-
-
-def check(name, ok, detail=""):
-    checks.append((name, bool(ok), detail))
-    print(f"gui_workflow: {'ok  ' if ok else 'FAIL'} {name} {detail}", flush=True)
-
-
-def view3d():
-    window = bpy.context.window_manager.windows[0]
-    area = max((a for a in window.screen.areas if a.type == "VIEW_3D"), key=lambda a: a.width * a.height)
-    region = next(r for r in area.regions if r.type == "WINDOW")
-    return window, area, region
-
-
-def override():
-    window, area, region = view3d()
-    return bpy.context.temp_override(window=window, area=area, region=region, screen=window.screen)
-
-
-def pixel_of(point):
-    """Window pixel of a world point in the 3D View."""
-    from bpy_extras import view3d_utils
-
-    window, area, region = view3d()
-    xy = view3d_utils.location_3d_to_region_2d(region, area.spaces.active.region_3d, Vector(point))
-    return int(round(region.x + xy.x)), int(round(region.y + xy.y))
 
 
 def surface_under(point):
@@ -87,17 +60,6 @@ def surface_under(point):
     direction = view3d_utils.region_2d_to_vector_3d(region, rv3d, xy)
     hit, location, *_ = bpy.context.scene.ray_cast(bpy.context.evaluated_depsgraph_get(), origin, direction)
     return np.array(location) if hit else None
-
-
-def send(kind, value="NOTHING", x=None, y=None, **mods):
-    window = bpy.context.window_manager.windows[0]
-    if x is None:
-        x, y = send.last
-    send.last = (x, y)
-    window.event_simulate(type=kind, value=value, x=x, y=y, **mods)
-
-
-send.last = (0, 0)
 
 
 def click():
@@ -285,36 +247,11 @@ def run():
               f"pixel ({j}, {i}) {np.round(rgb, 3)}")
 
 
-def driver():
-    gen = None
-
-    def tick():
-        nonlocal gen
-        try:
-            if gen is None:
-                if ADDON_ZIP:
-                    user = os.environ.get("BLENDER_USER_SCRIPTS", "")
-                    if not user.startswith(os.path.dirname(os.path.dirname(ADDON_ZIP))):
-                        print("gui_workflow: DGPC_ADDON_ZIP needs BLENDER_USER_SCRIPTS inside the build folder",
-                              flush=True)
-                        os._exit(1)
-                    result = bpy.ops.preferences.addon_install(filepath=ADDON_ZIP, overwrite=True)
-                    check("installed from the zip", result == {"FINISHED"}, ADDON_ZIP)
-                result = bpy.ops.preferences.addon_enable(module="dgpc_decal")
-                check("enabled as Preferences does", result == {"FINISHED"} and hasattr(bpy.ops.dgpc, "place_decal"))
-                gen = run()
-            return next(gen)
-        except StopIteration:
-            failed = [c for c in checks if not c[1]]
-            print(f"gui_workflow: {len(checks) - len(failed)} of {len(checks)} checks passed", flush=True)
-            shutil.rmtree(WORK, ignore_errors=True)
-            os._exit(1 if failed or not checks else 0)
-        except Exception:  # noqa: BLE001
-            traceback.print_exc()
-            shutil.rmtree(WORK, ignore_errors=True)
-            os._exit(1)
-
-    return tick
+def start():
+    if ADDON_ZIP:
+        install_zip(ADDON_ZIP)
+    result = bpy.ops.preferences.addon_enable(module="dgpc_decal")
+    check("enabled as Preferences does", result == {"FINISHED"} and hasattr(bpy.ops.dgpc, "place_decal"))
 
 
-bpy.app.timers.register(driver(), first_interval=1.0, persistent=True)
+drive("gui_workflow", start, run, cleanup=lambda: shutil.rmtree(WORK, ignore_errors=True))
