@@ -106,11 +106,11 @@ def test_channels_mix_into_the_principled_inputs_inside_the_decal_group(scene):
     assert channels.material_warnings(obj) == []
 
 
-def test_other_materials_take_the_decal_as_a_shader_and_the_report_names_the_channels(scene):
-    obj = grid_object(n=4, h=0.5, name="Diffuse")
-    mat = bpy.data.materials.new("Plain Diffuse")
-    from dgpc_decal import bl_compat, channels
+def diffuse_material(obj):
+    """A material "Plain Diffuse" whose surface is a Diffuse BSDF (no Principled), given to obj."""
+    from dgpc_decal import bl_compat
 
+    mat = bpy.data.materials.new("Plain Diffuse")
     bl_compat.ensure_node_tree(mat)
     tree = mat.node_tree
     for node in list(tree.nodes):
@@ -120,6 +120,15 @@ def test_other_materials_take_the_decal_as_a_shader_and_the_report_names_the_cha
     output = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
     tree.links.new(diffuse.outputs[0], output.inputs["Surface"])
     obj.data.materials.append(mat)
+    return mat
+
+
+def test_other_materials_take_the_decal_as_a_shader_and_the_report_names_the_channels(scene):
+    obj = grid_object(n=4, h=0.5, name="Diffuse")
+    mat = diffuse_material(obj)
+    output = next(n for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    from dgpc_decal import channels
+
     solid_image("Red", (1, 0, 0, 1))
     scene.cursor.location = (1.0, 1.0, 0.0)
     assert stamp(size=1.0, image="Red", use_roughness=True, roughness=0.1) == {"FINISHED"}
@@ -547,18 +556,7 @@ def test_a_roughness_only_mesh_decal_object_bakes_its_roughness_and_nothing_else
 
 def test_a_roughness_only_decal_on_another_material_is_reported(scene):
     obj = grid_object(n=4, h=0.5, name="Diffuse")
-    mat = bpy.data.materials.new("Plain Diffuse")
-    from dgpc_decal import bl_compat
-
-    bl_compat.ensure_node_tree(mat)
-    tree = mat.node_tree
-    for node in list(tree.nodes):
-        if node.bl_idname == "ShaderNodeBsdfPrincipled":
-            tree.nodes.remove(node)
-    diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")
-    output = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
-    tree.links.new(diffuse.outputs[0], output.inputs["Surface"])
-    obj.data.materials.append(mat)
+    diffuse_material(obj)
     scene.cursor.location = (1.0, 1.0, 0.0)
     assert stamp(size=1.0, use_roughness=True, roughness=0.1) == {"FINISHED"}
     warnings = channels_warnings(obj)
