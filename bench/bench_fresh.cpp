@@ -25,34 +25,9 @@
 
 #include "dgpc/geodesic_polar.h"
 #include "dgpc/mesh.h"
+#include "wave_grid.h"
 
 namespace {
-
-dgpc::Mesh grid(int n, bool triangles) {
-  const int w = n + 1;
-  std::vector<glm::dvec3> positions;
-  positions.reserve(static_cast<size_t>(w) * w);
-  for (int j = 0; j < w; ++j)
-    for (int i = 0; i < w; ++i) {
-      const double x = static_cast<double>(i) / n, y = static_cast<double>(j) / n;
-      positions.push_back(glm::dvec3(glm::vec3(x, y, 0.03 * std::sin(6 * x) * std::cos(4 * y))));
-    }
-  std::vector<int> offsets{0}, corners;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int a = j * w + i;
-      if (triangles) {
-        corners.insert(corners.end(), {a, a + 1, a + w + 1});
-        offsets.push_back(static_cast<int>(corners.size()));
-        corners.insert(corners.end(), {a, a + w + 1, a + w});
-      } else {
-        corners.insert(corners.end(), {a, a + 1, a + w + 1, a + w});
-      }
-      offsets.push_back(static_cast<int>(corners.size()));
-    }
-  return dgpc::Mesh(std::move(positions), std::move(offsets), std::move(corners));
-}
-
 
 // One stamp's query: a disk of geodesic radius `radius` around a vertex, with
 // the faces it touches covered (as the add-on's stamp asks).
@@ -80,7 +55,7 @@ void print(const char* grid_name, const char* kind, std::vector<double> ms, long
 }
 
 void bench(int n, bool triangles) {
-  const dgpc::Mesh mesh = grid(n, triangles);
+  const dgpc::Mesh mesh = wave_grid(n, triangles);
   const double radius = 0.5 * std::hypot(0.1 * std::sqrt(2.0), 0.1 * std::sqrt(2.0)) * 1.05;
   std::vector<int> places;
   for (const double y : {0.2, 0.5, 0.8})

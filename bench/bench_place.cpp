@@ -20,29 +20,10 @@
 
 #include "dgpc/geodesic_polar.h"
 #include "dgpc/mesh.h"
+#include "wave_grid.h"
 #include "dgpc/uv.h"
 
 namespace {
-
-dgpc::Mesh wave_grid(int n) {
-  const int w = n + 1;
-  std::vector<glm::dvec3> positions;
-  positions.reserve(static_cast<size_t>(w) * w);
-  for (int j = 0; j < w; ++j)
-    for (int i = 0; i < w; ++i) {
-      const double x = static_cast<double>(i) / n, y = static_cast<double>(j) / n;
-      // float32 like Blender's coordinates
-      positions.push_back(glm::dvec3(glm::vec3(x, y, 0.03 * std::sin(6 * x) * std::cos(4 * y))));
-    }
-  std::vector<int> offsets{0}, corners;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int a = j * w + i;
-      corners.insert(corners.end(), {a, a + 1, a + w + 1, a + w});
-      offsets.push_back(static_cast<int>(corners.size()));
-    }
-  return dgpc::Mesh(std::move(positions), std::move(offsets), std::move(corners));
-}
 
 struct Stats {
   std::vector<double> ms;
