@@ -297,11 +297,7 @@ class DGPC_OT_edit_decal(_PlaceBase, bpy.types.Operator):
         obj = target_of(obj or context.active_object)
         if obj is None:
             raise ValueError("no active mesh object")
-        decals = obj.dgpc.decals
-        index = obj.dgpc.active_index if self.index < 0 else self.index
-        if not 0 <= index < len(decals):
-            raise ValueError(f"no decal {index} on '{obj.name}' ({len(decals)} decals)")
-        return decals[index]
+        return obj.dgpc.decals[stack.decal_index(obj, self.index)]
 
     def invoke(self, context, event):
         try:

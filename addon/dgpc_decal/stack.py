@@ -485,10 +485,18 @@ def finish(obj) -> None:
     decal_material.restack(obj, obj.dgpc.decals)
 
 
-def remove(obj, index: int) -> str:
+def decal_index(obj, index: int) -> int:
+    """The decal `index` names in obj's stack (-1: the active one); ValueError if none."""
     decals = obj.dgpc.decals
+    index = obj.dgpc.active_index if index < 0 else index
     if not 0 <= index < len(decals):
         raise ValueError(f"no decal {index} on '{obj.name}' ({len(decals)} decals)")
+    return index
+
+
+def remove(obj, index: int) -> str:
+    index = decal_index(obj, index)
+    decals = obj.dgpc.decals
     decal = decals[index]
     name, uid = decal.name, decal.uid
     with object_mode(obj):
@@ -502,9 +510,8 @@ def remove(obj, index: int) -> str:
 
 
 def move(obj, index: int, direction: str) -> int:
+    index = decal_index(obj, index)
     decals = obj.dgpc.decals
-    if not 0 <= index < len(decals):
-        raise ValueError(f"no decal {index} on '{obj.name}' ({len(decals)} decals)")
     target = index + (1 if direction == "UP" else -1)  # up the stack = later in the list = on top
     if not 0 <= target < len(decals):
         return index
@@ -567,9 +574,8 @@ def reapply(obj) -> list:
 
 
 def extract(obj, index: int) -> Report:
+    index = decal_index(obj, index)
     decals = obj.dgpc.decals
-    if not 0 <= index < len(decals):
-        raise ValueError(f"no decal {index} on '{obj.name}' ({len(decals)} decals)")
     decal = decals[index]
     with object_mode(obj):
         wm = world_mesh(obj)

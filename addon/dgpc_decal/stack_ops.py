@@ -43,7 +43,7 @@ class DGPC_OT_remove_decal(_StackOperator, bpy.types.Operator):
     def run(self, context, obj):
         from . import stack
 
-        index = obj.dgpc.active_index if self.index < 0 else self.index
+        index = stack.decal_index(obj, self.index)
         name = stack.remove(obj, index)
         self.report({"INFO"}, f"removed decal '{name}'")
         return {"FINISHED"}
@@ -61,7 +61,7 @@ class DGPC_OT_move_decal(_StackOperator, bpy.types.Operator):
     def run(self, context, obj):
         from . import stack
 
-        index = obj.dgpc.active_index if self.index < 0 else self.index
+        index = stack.decal_index(obj, self.index)
         if stack.move(obj, index, self.direction) == index:  # already at the top or bottom: no undo step
             self.report({"INFO"}, f"'{obj.dgpc.decals[index].name}' is already at the "
                         f"{'top' if self.direction == 'UP' else 'bottom'} of the stack")
@@ -110,7 +110,7 @@ class DGPC_OT_extract_decal(_StackOperator, bpy.types.Operator):
     def run(self, context, obj):
         from . import stack
 
-        index = obj.dgpc.active_index if self.index < 0 else self.index
+        index = stack.decal_index(obj, self.index)
         report = stack.extract(obj, index)
         self.report({"INFO"}, report.message(obj.dgpc.decals[index]))
         return {"FINISHED"}
